@@ -1,0 +1,51 @@
+// VRML97 reader (ISO/IEC 14772-1:1997, clause 5 and Annex A): bytes in, a Scene out, diagnostics
+// into a sink. It always returns a scene (possibly partial); the sink says whether it is valid.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "iface/base/diagnostics.h"
+#include "iface/base/file_io.h"
+#include "iface/scene/node.h"
+
+namespace iface {
+
+struct ParseOptions {
+  // Load the local files that Inline nodes name (each becomes one of Scene::externals), detecting
+  // cycles. Off by default: an Inline is kept as a node with its url.
+  bool load_inlines = false;
+  // Read the local files that EXTERNPROTO url lists name, and check the declared interface
+  // against the PROTO found there.
+  bool resolve_externprotos = true;
+  // When non-empty, every url must resolve inside this directory tree (after resolving "..", and
+  // symbolic links); a url outside it is an error at the url's position. For untrusted input.
+  std::string root_dir;
+  // Cap on a file's size and on what a gzip stream may inflate to. Unit: bytes.
+  std::size_t max_input_bytes = kDefaultMaxInputBytes;
+  // Cap on how deeply nodes may nest inside nodes (each level is parser stack). Unit: levels.
+  std::uint32_t max_nesting_depth = 512;
+  // Cap on how many files deep EXTERNPROTO and Inline references may go. Unit: files.
+  std::uint32_t max_file_depth = 16;
+  // Cap on the number of nodes one parse may create, so that tiny hostile input ("G{}" repeated)
+  // cannot exhaust memory; a node costs about 200 bytes. Unit: nodes.
+  std::size_t max_nodes = 5'000'000;
+  // Keep comments (attached to the next node, field, PROTO or ROUTE) for the writer.
+  bool keep_comments = true;
+};
+
+// Parses VRML97 text. `file_name` is used in diagnostics and to resolve relative urls.
+// The text may start with a UTF-8 byte-order mark; gzip data must be inflated by the caller
+// (parseVrmlFile does it).
+std::unique_ptr<Scene> parseVrml(std::string_view text, const std::string& file_name,
+                                 const ParseOptions& options, DiagnosticSink& sink);
+
+// Reads a file (gzip-compressed or not, detected by content) and parses it. A file that cannot
+// be read is an error without a line.
+std::unique_ptr<Scene> parseVrmlFile(const std::string& path, const ParseOptions& options,
+                                     DiagnosticSink& sink);
+
+}  // namespace iface

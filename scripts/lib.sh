@@ -1,0 +1,73 @@
+# Shared functions of scripts/setup and scripts/test (sourced, not run).
+# Everything here is idempotent: a second run only rebuilds what changed.
+
+IFACE_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+IFACE_BUILD="${IFACE_BUILD:-$IFACE_ROOT/build}"
+IFACE_JOBS="${IFACE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+
+# Debian 12 packages the build, the tests and the demo need.
+IFACE_APT_PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  zlib1g-dev nlohmann-json3-dev libopenmesh-dev libtinygltf-dev libdraco-dev draco libeigen3-dev
+  libstb-dev libmeshoptimizer-dev gltfpack
+  libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev
+)
+
+log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
+}
+
+# Installs the Debian packages that are missing (apt-get update first, once, as the package
+# lists of a new machine may be empty).
+ensure_apt_packages() {
+  local missing=()
+  local p
+  for p in "${IFACE_APT_PACKAGES[@]}" "$@"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$p")
+    fi
+  done
+  # Node.js and npm (for the glTF validator and three.js): any installed node with npm will do.
+  if ! command -v node >/dev/null 2>&1; then missing+=(nodejs npm)
+  elif ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
+  if [ ${#missing[@]} -eq 0 ]; then return 0; fi
+  log "installing Debian packages: ${missing[*]}"
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# Installs the npm tools the tests use into tools/node (from package-lock.json when present).
+ensure_npm_tools() {
+  local dir="$IFACE_ROOT/tools/node"
+  [ -f "$dir/package.json" ] || return 0
+  if [ -d "$dir/node_modules" ] && [ "$dir/node_modules/.stamp" -nt "$dir/package.json" ]; then return 0; fi
+  log "installing npm tools in tools/node"
+  (cd "$dir" && if [ -f package-lock.json ]; then npm ci --no-audit --no-fund --loglevel=error; else npm install --no-audit --no-fund --loglevel=error; fi)
+  touch "$dir/node_modules/.stamp"
+}
+
+# configure_and_build BUILD_DIR [cmake args...] [-- targets...]
+configure_and_build() {
+  local dir="$1"; shift
+  local cmake_args=() targets=()
+  local in_targets=0 a
+  for a in "$@"; do
+    if [ "$a" = "--" ]; then in_targets=1; continue; fi
+    if [ $in_targets -eq 1 ]; then targets+=("$a"); else cmake_args+=("$a"); fi
+  done
+  if [ ! -f "$dir/build.ninja" ]; then
+    log "configuring $dir"
+    cmake -S "$IFACE_ROOT" -B "$dir" -G Ninja "${cmake_args[@]}" >/dev/null
+  else
+    cmake "$dir" "${cmake_args[@]}" >/dev/null
+  fi
+  log "building $dir"
+  cmake --build "$dir" --parallel "$IFACE_JOBS" ${targets:+--target "${targets[@]}"}
+}
+
+build_release() {
+  configure_and_build "$IFACE_BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIFACE_WERROR=ON
+}

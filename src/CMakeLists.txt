@@ -1,0 +1,2 @@
+add_subdirectory(iface/base)
+add_subdirectory(iface/scene)

@@ -1,0 +1,8 @@
+# The verbs live in a library so the CLI tests can call them in-process as well.
+iface_add_library(iface_cli_verbs
+  SOURCES args.cpp common.cpp cmd_check.cpp cmd_fmt.cpp cmd_info.cpp
+  DEPS iface_vrml97 iface_vrml_writer)
+
+add_executable(iface main.cpp)
+target_link_libraries(iface PRIVATE iface_cli_verbs iface_warnings)
+set_target_properties(iface PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

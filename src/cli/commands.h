@@ -1,0 +1,8 @@
+// The verbs of the `iface` command; each takes the arguments after the verb.
+#pragma once
+
+namespace iface::cli {
+int runCheck(int argc, char** argv);
+int runFmt(int argc, char** argv);
+int runInfo(int argc, char** argv);
+}  // namespace iface::cli

@@ -1,0 +1,54 @@
+#include "cli/common.h"
+
+#include <cstdio>
+
+#include "iface/base/file_io.h"
+
+namespace iface::cli {
+
+std::vector<OptionSpec> vrmlInputOptions() {
+  return {
+      {"--root", "", true, false, "DIR", "confine every url to this directory tree (for untrusted input)"},
+      {"--inline", "", false, false, "", "also read the local files that Inline nodes name"},
+      {"--no-externproto", "", false, false, "", "do not read EXTERNPROTO files (check declarations only)"},
+      {"--max-size", "", true, false, "BYTES", "cap on input size, also after gzip inflation (default 1 GiB)"},
+  };
+}
+
+bool parseOptionsFrom(const Args& args, ParseOptions& out) {
+  out.root_dir = args.get("--root");
+  out.load_inlines = args.has("--inline");
+  out.resolve_externprotos = !args.has("--no-externproto");
+  if (args.has("--max-size")) {
+    auto v = parseCount(args.get("--max-size"));
+    if (!v || *v == 0) {
+      args.usageError("--max-size needs a positive number of bytes");
+      return false;
+    }
+    out.max_input_bytes = static_cast<std::size_t>(*v);
+  }
+  return true;
+}
+
+void printDiagnostics(const DiagnosticSink& sink, bool quiet_warnings) {
+  for (const Diagnostic& d : sink.diagnostics()) {
+    if (quiet_warnings && d.severity != Severity::kError) continue;
+    std::fprintf(stderr, "%s\n", formatDiagnostic(d).c_str());
+  }
+}
+
+bool writeOutput(const std::string& path, const std::string& text, const std::string& verb) {
+  if (path.empty() || path == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+    return true;
+  }
+  std::string err = writeFile(path, text);
+  if (!err.empty()) {
+    std::fprintf(stderr, "iface %s: error: %s\n", verb.c_str(), err.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace iface::cli

@@ -1,0 +1,52 @@
+// iface: the InterFace command-line tool. One verb per file (cmd_*.cpp).
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+
+namespace {
+
+struct Verb {
+  const char* name;
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+const Verb kVerbs[] = {
+    {"check", iface::cli::runCheck, "validate VRML97 files (errors as FILE:LINE:COL)"},
+    {"fmt", iface::cli::runFmt, "write the canonical VRML97 text of a file"},
+    {"info", iface::cli::runInfo, "count nodes, DEF/USE, PROTOs, ROUTEs, points and faces"},
+};
+
+void printUsage(std::FILE* f) {
+  std::fprintf(f,
+               "usage: iface VERB [OPTIONS] ...\n\n"
+               "InterFace: real-time facial animation on VRML97.\n\nverbs:\n");
+  for (const Verb& v : kVerbs) std::fprintf(f, "  %-12s %s\n", v.name, v.summary);
+  std::fprintf(f, "\n'iface VERB --help' describes one verb.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    printUsage(stderr);
+    return iface::cli::kExitUsage;
+  }
+  std::string verb = argv[1];
+  if (verb == "--help" || verb == "-h" || verb == "help") {
+    printUsage(stdout);
+    return iface::cli::kExitOk;
+  }
+  if (verb == "--version") {
+    std::printf("iface 0.1.0\n");
+    return iface::cli::kExitOk;
+  }
+  for (const Verb& v : kVerbs)
+    if (verb == v.name) return v.run(argc - 2, argv + 2);
+  std::fprintf(stderr, "iface: unknown verb '%s'\n\n", verb.c_str());
+  printUsage(stderr);
+  return iface::cli::kExitUsage;
+}

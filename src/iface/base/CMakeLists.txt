@@ -1,0 +1,3 @@
+iface_add_library(iface_base
+  SOURCES diagnostics.cpp file_io.cpp text.cpp
+  DEPS ZLIB::ZLIB)

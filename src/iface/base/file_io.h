@@ -1,0 +1,38 @@
+// File input/output at the edge of the program: whole-file reads, gzip detection, atomic-ish writes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "iface/base/result.h"
+
+namespace iface {
+
+// Cap on the size of a file read, and on the size a gzip stream may inflate to. A .wrl.gz can
+// expand by a factor of 1000, so the cap is what keeps hostile input from exhausting memory.
+// Unit: bytes (1 GiB).
+inline constexpr std::size_t kDefaultMaxInputBytes = std::size_t{1} << 30;
+
+// True when the bytes start with the gzip magic number (RFC 1952: 0x1f 0x8b).
+bool isGzip(std::string_view bytes);
+
+// Inflates a gzip stream (also concatenated members). Fails with a message when the data is corrupt
+// or would exceed max_bytes.
+Result<std::string> gunzip(std::string_view compressed, std::size_t max_bytes = kDefaultMaxInputBytes);
+
+// Compresses with gzip (used by tests and by `fmt -o X.wrl.gz`).
+std::string gzipCompress(std::string_view data);
+
+// Reads a whole file. Fails when it cannot be opened or is larger than max_bytes.
+Result<std::string> readFile(const std::string& path, std::size_t max_bytes = kDefaultMaxInputBytes);
+
+// Reads a file and inflates it when it is gzip-compressed (by content, whatever its name).
+Result<std::string> readMaybeGzipFile(const std::string& path,
+                                      std::size_t max_bytes = kDefaultMaxInputBytes);
+
+// Writes a whole file (through a temporary name, renamed into place). Returns an error message or "".
+std::string writeFile(const std::string& path, std::string_view data);
+
+}  // namespace iface

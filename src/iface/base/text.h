@@ -1,0 +1,25 @@
+// Number text: the shortest decimal text that reads back to the same value (IEEE round trip),
+// used everywhere a number is printed so that output is deterministic and lossless.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace iface {
+
+// Appends the shortest text that parses back to exactly `v` (std::to_chars, shortest form).
+// Integral values print without a decimal point ("1", not "1.0"). Non-finite values print as
+// "0" would lose data, so callers must not pass them; they print as "nan"/"inf" for debugging.
+void appendFloat(std::string& out, float v);
+void appendDouble(std::string& out, double v);
+void appendInt(std::string& out, std::int64_t v);
+void appendHex(std::string& out, std::uint32_t v);  // "0x" + upper-case hex digits
+std::string formatFloat(float v);
+std::string formatDouble(double v);
+
+// Quotes a string for VRML97 (clause 5.9 SFString: '"' and '\' are escaped with '\').
+void appendQuoted(std::string& out, const std::string& s);
+// JSON string quoting (RFC 8259), for --json outputs.
+void appendJsonString(std::string& out, const std::string& s);
+
+}  // namespace iface
