@@ -1,1 +1,32 @@
+include(GoogleTest)
 
+# Where the shared test material lives (the real-world corpus, the FaceGen head). It is read in
+# place, never copied. Tests that need it skip with a message when it is absent, and fail when
+# the environment variable CI is "true".
+set(IFACE_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared test material (corpus, faces)")
+
+add_library(iface_test_support STATIC support/test_support.cpp)
+target_include_directories(iface_test_support PUBLIC ${IFACE_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(iface_test_support PUBLIC GTest::gtest GTest::gmock iface_base)
+target_compile_definitions(iface_test_support PUBLIC
+  IFACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  IFACE_SHARED_DIR="${IFACE_SHARED_DIR}"
+  IFACE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+# iface_add_gtest(NAME SOURCES ... DEPS ... LABELS L): one GoogleTest executable; each test case
+# becomes a ctest test carrying the label (scripts/test selects "parser|rig" for the sanitizer run).
+function(iface_add_gtest name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} iface_test_support GTest::gtest_main iface_warnings)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  # One label per executable (gtest_discover_tests does not pass lists through PROPERTIES).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS ${ARG_LABELS} TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(corpus)
+add_subdirectory(cli)

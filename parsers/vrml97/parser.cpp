@@ -79,8 +79,9 @@ std::string suggestion(std::string_view name, const std::vector<std::string_view
       best = c;
     }
   }
+  // Suggest only close matches of names long enough for a typo to be recognisable.
   int allowed = std::max<int>(1, static_cast<int>(name.size()) / 3);
-  if (best.empty() || best_d > allowed) return "";
+  if (name.size() < 3 || best.empty() || best_d > allowed) return "";
   return " (did you mean '" + std::string(best) + "'?)";
 }
 
@@ -818,7 +819,23 @@ class Parser {
       return;
     }
     e.value = FieldValue(d.type);
-    if (parseValue(d, e.value, ctx, depth, n, name_at)) n->entries.push_back(std::move(e));
+    if (parseValue(d, e.value, ctx, depth, n, name_at)) {
+      n->entries.push_back(std::move(e));
+      return;
+    }
+    // The value was cut short by a word. If that word is not a field of this node, it was meant
+    // as part of the value (a typo): skip it, so one mistake gives one error.
+    skipWs();
+    std::string_view next = peekId();
+    if (!next.empty() && n->findField(next) < 0 && n->findEventIn(next) < 0 && n->findEventOut(next) < 0 &&
+        !isKeyword(next) && next != "ROUTE" && next != "PROTO" && next != "EXTERNPROTO") {
+      const char* save = p_;
+      readId();
+      skipWs();
+      // ... unless a node body follows: then it was a node, handled by the caller's recovery.
+      if (p_ < end_ && *p_ == '{') p_ = save;
+      else skipStrayScalars();
+    }
   }
 
   // After "IS": the interface field name; checks it against the enclosing PROTO (clause 4.8.3).
@@ -1830,6 +1847,9 @@ class Parser {
       if (d.access == (out ? Access::kEventOut : Access::kEventIn) || d.access == Access::kExposedField)
         owned.push_back(d.name);
     }
+    // The usual slip: an eventOut/eventIn named without its _changed/set_ part.
+    std::string full = out ? name + "_changed" : "set_" + name;
+    if ((out ? n->findEventOut(full) : n->findEventIn(full)) >= 0) return " (did you mean '" + full + "'?)";
     std::vector<std::string_view> names(owned.begin(), owned.end());
     return suggestion(name, names);
   }

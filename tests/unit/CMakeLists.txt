@@ -1,0 +1,15 @@
+iface_add_gtest(base_test
+  SOURCES base/diagnostics_test.cpp base/file_io_test.cpp base/text_test.cpp
+  DEPS iface_base LABELS parser)
+
+iface_add_gtest(scene_test
+  SOURCES scene/node_table_test.cpp scene/field_test.cpp
+  DEPS iface_scene LABELS parser)
+
+iface_add_gtest(vrml97_test
+  SOURCES vrml97/lexer_test.cpp vrml97/parser_test.cpp vrml97/diagnostics_test.cpp vrml97/files_test.cpp
+  DEPS iface_vrml97 iface_vrml_writer LABELS parser)
+
+iface_add_gtest(writer_test
+  SOURCES writer/writer_test.cpp
+  DEPS iface_vrml97 iface_vrml_writer LABELS parser)
