@@ -89,6 +89,16 @@ std::string typeLabel(const NodeType* t) {
   return t->proto ? (t->proto->is_extern ? "EXTERNPROTO " : "PROTO ") + t->name : t->name;
 }
 
+// "an X3D file" / "a VRML 1.0 file" when the text's header says so, else "". Files that an url names
+// may be of another format; they are skipped with a warning instead of failing the parse.
+std::string otherFormat(std::string_view text) {
+  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  if (text.substr(0, 4) == "#X3D") return "an X3D file";
+  if (text.substr(0, 10) == "#VRML V1.0") return "a VRML 1.0 file";
+  if (text.substr(0, 5) == "<?xml" || text.substr(0, 4) == "<X3D") return "an X3D XML file";
+  return "";
+}
+
 // Clause 4.8.3 (table 4.4): which PROTO interface access an IS in the body may name.
 bool isAllowed(Access body, Access iface_access) {
   switch (body) {
@@ -1704,6 +1714,10 @@ class Parser {
       warning(at, std::string(kind) + " '" + path + "' cannot be read: " + data.error());
       return nullptr;
     }
+    if (std::string other = otherFormat(*data); !other.empty()) {
+      warning(at, std::string(kind) + " '" + path + "' is " + other + ", not VRML97; it is not read");
+      return nullptr;
+    }
     auto sub = std::make_unique<Scene>();
     Scene* raw = sub.get();
     lc_.owner->externals.push_back(std::move(sub));
@@ -1951,6 +1965,10 @@ class Parser {
     Result<std::string> data = readMaybeGzipFile(path, lc_.opts.max_input_bytes);
     if (!data.ok()) {
       sink_.warning(at, "Inline '" + path + "' cannot be read: " + data.error());
+      return nullptr;
+    }
+    if (std::string other = otherFormat(*data); !other.empty()) {
+      sink_.warning(at, "Inline '" + path + "' is " + other + ", not VRML97; it is not read");
       return nullptr;
     }
     auto sub = std::make_unique<Scene>();
