@@ -1,1 +1,5 @@
-
+# Tests of the `iface` command as users run it: exit codes, stderr format, outputs.
+iface_add_gtest(cli_test
+  SOURCES cli_test.cpp
+  DEPS iface_base LABELS cli)
+add_dependencies(cli_test iface)
