@@ -14,6 +14,7 @@
 
 #include "exporters/vrml/writer.h"
 #include "iface/base/file_io.h"
+#include "iface/scene/expand.h"
 #include "iface/scene/scene_compare.h"
 #include "iface/scene/stats.h"
 #include "parsers/vrml97/parser.h"
@@ -141,6 +142,7 @@ std::set<std::string> scanNodePositions(const std::string& text, const std::set<
 
 struct Summary {
   int files = 0, passed = 0, failed = 0;
+  int expanded_with_protos = 0;  // valid files with PROTOs whose expanded view was built
   std::map<std::string, int> by_kind;
   std::map<std::string, int> warnings_by_kind;
 };
@@ -239,6 +241,11 @@ TEST_F(Corpus, EveryFileAsExpected) {
         cmp("Script_nodes", a.script);
         cmp("coordinate_points_total", a.coordinate_points);
         cmp("coordinate_nodes", a.nodes_by_type.count("Coordinate") ? a.nodes_by_type.at("Coordinate") : 0);
+        // The expanded view (PROTO instances replaced by their bodies) builds without errors.
+        DiagnosticSink esink;
+        auto expanded = expandPrototypes(*scene, esink);
+        EXPECT_FALSE(esink.hasErrors()) << esink.formatAll();
+        if (a.proto + a.externproto > 0) ++sum.expanded_with_protos;
       }
       if (kind == "inline") {
         ParseOptions io;
@@ -307,6 +314,7 @@ TEST_F(Corpus, EveryFileAsExpected) {
     (file_ok ? sum.passed : sum.failed) += 1;
   }
   std::printf("\ncorpus: %d files, %d passed, %d failed\n", sum.files, sum.passed, sum.failed);
+  std::printf("  PROTO expansion built for %d valid files with PROTOs\n", sum.expanded_with_protos);
   for (const auto& [k, v] : sum.by_kind) std::printf("  expected %-10s %d\n", k.c_str(), v);
   for (const auto& [k, v] : sum.warnings_by_kind) std::printf("  warnings '%s': %d\n", k.c_str(), v);
 }

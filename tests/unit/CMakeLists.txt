@@ -8,6 +8,7 @@ iface_add_gtest(scene_test
 
 iface_add_gtest(vrml97_test
   SOURCES vrml97/lexer_test.cpp vrml97/parser_test.cpp vrml97/diagnostics_test.cpp vrml97/files_test.cpp
+    vrml97/expand_test.cpp
   DEPS iface_vrml97 iface_vrml_writer LABELS parser)
 
 iface_add_gtest(writer_test

@@ -1,0 +1,23 @@
+#include "iface/anim/noise.h"
+
+#include <cmath>
+
+#include "iface/anim/random.h"
+
+namespace iface::anim {
+
+double noiseGradient(std::int64_t i, std::uint64_t seed) {
+  return 2.0 * unitFromBits(hashCombine(seed, static_cast<std::uint64_t>(i))) - 1.0;
+}
+
+double perlinNoise1(double x, std::uint64_t seed) {
+  double fl = std::floor(x);
+  auto i = static_cast<std::int64_t>(fl);
+  double f = x - fl;
+  double s = noiseFade(f);
+  double a = noiseGradient(i, seed) * f;
+  double b = noiseGradient(i + 1, seed) * (f - 1.0);
+  return 2.0 * (a + s * (b - a));
+}
+
+}  // namespace iface::anim
