@@ -1,1 +1,16 @@
+# Benchmarks: speed and memory as ratios to baselines measured in the same run (not timed tests).
+add_library(iface_bench_support STATIC bench_support.cpp)
+target_include_directories(iface_bench_support PUBLIC ${IFACE_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(iface_bench_support PUBLIC iface_base)
+
+function(iface_add_bench name)
+  add_executable(${name} ${ARGN})
+  # bench_support.cpp replaces operator new/delete; link it whole so the hooks are used.
+  target_link_libraries(${name} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,iface_bench_support>" iface_warnings)
+  target_compile_definitions(${name} PRIVATE IFACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endfunction()
+
+iface_add_bench(parse_bench parse_bench.cpp)
+target_link_libraries(parse_bench PRIVATE iface_vrml97)
 

@@ -4,6 +4,9 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "iface/base/diagnostics.h"
 
@@ -47,25 +50,88 @@ inline bool isIdRest(char ch) { return kChars.c[static_cast<unsigned char>(ch)] 
 inline bool isDelim(char ch) { return kChars.c[static_cast<unsigned char>(ch)] & kDelim; }
 inline bool isNumStart(char ch) { return kChars.c[static_cast<unsigned char>(ch)] & kNumStart; }
 
+// Counts the bytes equal to c in [a, b). SSE2 (part of every x86-64 CPU) does 16 bytes a step.
+inline std::size_t countByte(const char* a, const char* b, char c) {
+  std::size_t n = 0;
+#if defined(__SSE2__)
+  const __m128i needle = _mm_set1_epi8(c);
+  while (b - a >= 16) {
+    __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a));
+    n += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, needle)))));
+    a += 16;
+  }
+#endif
+  for (; a < b; ++a) n += *a == c;
+  return n;
+}
+
+// Counts the tokens in [a, b): bytes that are not white space (A.1, commas included) and follow
+// white space or the start. Used to size number arrays before reading them.
+inline std::size_t countTokenStarts(const char* a, const char* b) {
+  std::size_t n = 0;
+  unsigned prev_ws = 1;  // the byte before a counts as white space
+#if defined(__SSE2__)
+  const __m128i sp = _mm_set1_epi8(' '), tab = _mm_set1_epi8('\t'), cr = _mm_set1_epi8('\r'),
+                lf = _mm_set1_epi8('\n'), comma = _mm_set1_epi8(',');
+  while (b - a >= 16) {
+    __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a));
+    __m128i ws = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(v, sp), _mm_cmpeq_epi8(v, tab)),
+                              _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(v, cr), _mm_cmpeq_epi8(v, lf)),
+                                           _mm_cmpeq_epi8(v, comma)));
+    unsigned m = static_cast<unsigned>(_mm_movemask_epi8(ws));
+    unsigned before = ((m << 1) | prev_ws) & 0xFFFFu;  // bit i: byte i-1 is white space
+    n += static_cast<std::size_t>(__builtin_popcount(~m & before & 0xFFFFu));
+    prev_ws = (m >> 15) & 1u;
+    a += 16;
+  }
+#endif
+  for (; a < b; ++a) {
+    unsigned ws = isWs(*a) ? 1u : 0u;
+    n += prev_ws & (ws ^ 1u);
+    prev_ws = ws;
+  }
+  return n;
+}
+
 // Turns byte positions into line:column. Queries come in increasing order while parsing, so each
-// one only scans the bytes since the previous query; a query behind the last one rescans from the
-// start (only diagnostics do that). Lines end at LF, CR LF or a lone CR; columns count UTF-8 code
-// points from 1.
+// one only looks at the bytes since the previous query; a query behind the last one rescans from
+// the start (only diagnostics do that). Lines end at LF, CR LF or a lone CR; columns count UTF-8
+// code points from 1.
 class LineTracker {
  public:
   LineTracker(const char* begin, const char* end, FileId file) : begin_(begin), end_(end), file_(file) {
+    // Files without lone CRs (nearly all) take the fast path: count LFs, then code points on the
+    // last line only.
+    lone_cr_ = false;
+    for (const char* q = begin; (q = static_cast<const char*>(std::memchr(q, '\r', static_cast<std::size_t>(end - q))));
+         ++q) {
+      if (q + 1 >= end || q[1] != '\n') {
+        lone_cr_ = true;
+        break;
+      }
+    }
     reset();
   }
 
   SourceLoc at(const char* p) {
     if (p < pos_) reset();
     if (p > end_) p = end_;
+    if (!lone_cr_) {
+      std::size_t nl = countByte(pos_, p, '\n');
+      if (nl) {
+        line_ += static_cast<std::uint32_t>(nl);
+        const char* last = p;
+        while (last > pos_ && last[-1] != '\n') --last;
+        col_ = 1;
+        pos_ = last;
+      }
+      col_ += countCodePoints(pos_, p);
+      pos_ = p;
+      return SourceLoc{file_, line_, col_};
+    }
     while (pos_ < p) {
-      const void* nl = std::memchr(pos_, '\n', static_cast<std::size_t>(p - pos_));
-      const char* stop = nl ? static_cast<const char*>(nl) : p;
-      // Lone CRs are line ends too (rare: old Mac files); handle them in the slow loop.
-      const void* cr = std::memchr(pos_, '\r', static_cast<std::size_t>(stop - pos_));
-      if (cr) stop = static_cast<const char*>(cr);
+      const char* stop = pos_;
+      while (stop < p && *stop != '\n' && *stop != '\r') ++stop;
       col_ += countCodePoints(pos_, stop);
       pos_ = stop;
       if (pos_ == p) break;
@@ -103,6 +169,7 @@ class LineTracker {
   const char* begin_;
   const char* end_;
   FileId file_;
+  bool lone_cr_ = false;
   const char* pos_ = nullptr;
   std::uint32_t line_ = 1;
   std::uint32_t col_ = 1;

@@ -169,6 +169,13 @@ class Parser {
     }
   }
 
+  // The common case inside number arrays: plain white space; anything else (comments, control
+  // characters) goes through skipWs.
+  void skipWsFast() {
+    while (p_ < end_ && isWs(*p_)) ++p_;
+    if (p_ < end_ && (*p_ == '#' || static_cast<unsigned char>(*p_) < 0x20)) skipWs();
+  }
+
   // Comment lines seen since the last call (the writer puts them back before the same item).
   std::string takeComment() {
     std::string c;
@@ -1060,6 +1067,17 @@ class Parser {
       neg = *q == '-';
       ++q;
     }
+    // Fast path: up to 9 decimal digits cannot overflow int32 and need no library call.
+    {
+      const char* d = q;
+      std::int32_t acc = 0;
+      while (d < end_ && d - q < 9 && *d >= '0' && *d <= '9') acc = acc * 10 + (*d++ - '0');
+      if (d > q && (d >= end_ || isDelim(*d))) {
+        v = neg ? -acc : acc;
+        p_ = d;
+        return NumResult::kOk;
+      }
+    }
     std::from_chars_result res{};
     if (q + 1 < end_ && q[0] == '0' && (q[1] == 'x' || q[1] == 'X')) {
       std::uint32_t u = 0;
@@ -1094,14 +1112,7 @@ class Parser {
     const char* q = p_;
     const void* close = std::memchr(q, ']', static_cast<std::size_t>(end_ - q));
     const char* stop = close ? static_cast<const char*>(close) : end_;
-    std::size_t n = 0;
-    bool in_ws = true;
-    for (; q < stop; ++q) {
-      bool ws = isWs(*q);
-      n += in_ws & !ws;
-      in_ws = ws;
-    }
-    return n;
+    return vrml97::countTokenStarts(q, stop);
   }
 
   bool parseFloatElements(const FieldDecl& d, std::vector<float>& out, int count) {
@@ -1324,7 +1335,7 @@ class Parser {
         auto& out = v.floats();
         out.reserve(countTokensToBracket());
         for (;;) {
-          skipWs();
+          skipWsFast();
           if (p_ < end_ && *p_ == ']') {
             ++p_;
             break;
@@ -1378,7 +1389,7 @@ class Parser {
         auto& out = v.ints();
         out.reserve(countTokensToBracket());
         for (;;) {
-          skipWs();
+          skipWsFast();
           if (p_ < end_ && *p_ == ']') {
             ++p_;
             return true;
