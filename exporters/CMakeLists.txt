@@ -1,1 +1,4 @@
 add_subdirectory(vrml)
+if(IFACE_WITH_GLTF)
+  add_subdirectory(gltf)
+endif()

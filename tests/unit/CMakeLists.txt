@@ -14,3 +14,9 @@ iface_add_gtest(vrml97_test
 iface_add_gtest(writer_test
   SOURCES writer/writer_test.cpp
   DEPS iface_vrml97 iface_vrml_writer LABELS parser)
+
+if(IFACE_WITH_GLTF)
+  iface_add_gtest(deps_test
+    SOURCES deps/deps_test.cpp
+    DEPS iface_tinygltf draco::draco Eigen3::Eigen meshoptimizer::meshoptimizer iface_openmesh LABELS unit)
+endif()

@@ -1,0 +1,7 @@
+# tinygltf is compiled here, once, with hidden visibility (docs/building.md explains the clash
+# with Debian's libdraco.so). It is about 15 s and 460 MB of compiler memory: its own target.
+add_library(iface_tinygltf STATIC tinygltf_impl.cpp)
+target_include_directories(iface_tinygltf SYSTEM PUBLIC ${TINYGLTF_INCLUDE_DIR})
+target_link_libraries(iface_tinygltf PUBLIC nlohmann_json::nlohmann_json PkgConfig::STB)
+set_target_properties(iface_tinygltf PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
