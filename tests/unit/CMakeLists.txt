@@ -20,3 +20,7 @@ if(IFACE_WITH_GLTF)
     SOURCES deps/deps_test.cpp
     DEPS iface_tinygltf draco::draco Eigen3::Eigen meshoptimizer::meshoptimizer iface_openmesh LABELS unit)
 endif()
+
+iface_add_gtest(geom_test
+  SOURCES geom/geom_test.cpp
+  DEPS iface_geom iface_vrml97 LABELS rig)

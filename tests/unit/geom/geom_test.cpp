@@ -1,0 +1,261 @@
+// Geometry from VRML nodes: triangulation, crease normals, IndexedFaceSet rules, primitives,
+// and the transform hierarchy. Expected values are worked out by hand in the comments.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "iface/geom/flatten.h"
+#include "iface/geom/mesh.h"
+#include "unit/vrml97/helpers.h"
+
+namespace iface {
+namespace {
+
+constexpr float kEps = 1e-5f;
+
+float triArea(const Vec3& a, const Vec3& b, const Vec3& c) { return length(cross(b - a, c - a)) * 0.5f; }
+
+TEST(Geom, SplitFaces) {
+  auto f = splitFaces({0, 1, 2, -1, 3, 4, -1, -1, 5, 6, 7, 8});
+  ASSERT_EQ(f.size(), 2u);  // {3,4} has only two corners and is dropped; the last face needs no -1
+  EXPECT_EQ(f[0], (std::vector<std::int32_t>{0, 1, 2}));
+  EXPECT_EQ(f[1], (std::vector<std::int32_t>{5, 6, 7, 8}));
+}
+
+TEST(Geom, EarClippingConcaveL) {
+  // An L of area 3 (a 2x2 square minus the unit square at top right), counter-clockwise.
+  std::vector<Vec3> l = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}};
+  auto tris = triangulatePolygon(l, /*convex=*/false);
+  ASSERT_EQ(tris.size(), 4u);  // n - 2
+  float area = 0;
+  for (const auto& t : tris) {
+    area += triArea(l[t[0]], l[t[1]], l[t[2]]);
+    // Every triangle keeps the polygon's orientation (+Z).
+    EXPECT_GT(cross(l[t[1]] - l[t[0]], l[t[2]] - l[t[0]]).z, 0);
+  }
+  EXPECT_NEAR(area, 3.0f, kEps);
+  // A fan from corner 0 would cover area outside the L: 2 + 0.5 + 1 + ... != 3 in general; the
+  // convex path is only for convex polygons.
+}
+
+// A unit cube's six faces (counter-clockwise from outside).
+std::vector<Vec3> cubePoints() {
+  return {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+}
+std::vector<std::vector<std::int32_t>> cubeFaces() {
+  return {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+}
+
+TEST(Geom, CreaseNormalsOnACube) {
+  auto pts = cubePoints();
+  auto faces = cubeFaces();
+  // Crease 0: every corner takes its face's normal; the first face (z = 0) faces -Z.
+  auto flat = creaseNormals(pts, faces, 0.0f, true);
+  ASSERT_EQ(flat.size(), 24u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(flat[static_cast<std::size_t>(k)].z, -1.0f, kEps);
+  }
+  // Crease pi: each corner averages its three equal-area faces: (±1, ±1, ±1)/sqrt(3).
+  auto smooth = creaseNormals(pts, faces, 3.2f, true);
+  const float s = 1.0f / std::sqrt(3.0f);
+  // Corner 0 of face 0 is point 0 at the origin: normal (-1,-1,-1)/sqrt(3).
+  EXPECT_NEAR(smooth[0].x, -s, kEps);
+  EXPECT_NEAR(smooth[0].y, -s, kEps);
+  EXPECT_NEAR(smooth[0].z, -s, kEps);
+  // Clockwise (ccw FALSE) flips them.
+  auto flipped = creaseNormals(pts, faces, 0.0f, false);
+  EXPECT_NEAR(flipped[0].z, 1.0f, kEps);
+}
+
+TEST(Geom, OpenMeshNormalsAgreeWithOwnImplementation) {
+  // A bumpy closed grid (a torus): manifold, so OpenMesh can represent it.
+  const int nu = 24, nv = 12;
+  std::vector<Vec3> pts;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> jitter(-0.02f, 0.02f);
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      float u = 6.2831853f * i / nu, v = 6.2831853f * j / nv;
+      float r = 1 + 0.3f * std::cos(v) + jitter(rng);
+      pts.push_back({r * std::cos(u), 0.3f * std::sin(v), r * std::sin(u)});
+    }
+  std::vector<std::vector<std::int32_t>> faces;
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      int a = j * nu + i, b = j * nu + (i + 1) % nu, c = ((j + 1) % nv) * nu + (i + 1) % nu, d = ((j + 1) % nv) * nu + i;
+      faces.push_back({a, d, c, b});
+    }
+  for (float crease : {0.0f, 0.5f, 3.2f}) {
+    auto own = creaseNormals(pts, faces, crease, true);
+    std::vector<Vec3> om;
+    ASSERT_TRUE(creaseNormalsOpenMesh(pts, faces, crease, true, om));
+    ASSERT_EQ(om.size(), own.size());
+    for (std::size_t k = 0; k < own.size(); ++k) {
+      EXPECT_NEAR(own[k].x, om[k].x, 1e-4f) << k;
+      EXPECT_NEAR(own[k].y, om[k].y, 1e-4f) << k;
+      EXPECT_NEAR(own[k].z, om[k].z, 1e-4f) << k;
+    }
+  }
+  // A non-manifold fan (three faces on one edge) is refused, not mangled.
+  std::vector<Vec3> p3 = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  std::vector<Vec3> out;
+  EXPECT_FALSE(creaseNormalsOpenMesh(p3, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}, 0.5f, true, out));
+}
+
+std::unique_ptr<Scene> g_keep;
+const Node* firstGeometry(const std::string& body) {
+  auto p = test::parse("#VRML V2.0 utf8\nShape { geometry " + body + " }\n");
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  g_keep = std::move(p.scene);
+  return g_keep->root.rootNodes()[0]->child("geometry");
+}
+
+TEST(Geom, IndexedFaceSetSplitsVerticesByCrease) {
+  std::string cube =
+      "IndexedFaceSet { coord Coordinate { point [ 0 0 0, 1 0 0, 1 1 0, 0 1 0, 0 0 1, 1 0 1, 1 1 1, 0 1 1 ] }"
+      " coordIndex [ 0 3 2 1 -1 4 5 6 7 -1 0 1 5 4 -1 2 3 7 6 -1 1 2 6 5 -1 0 4 7 3 ] CREASE }";
+  DiagnosticSink sink;
+  std::string flat = cube;
+  flat.replace(flat.find("CREASE"), 6, "creaseAngle 0");
+  TriMesh a = buildIndexedFaceSet(*firstGeometry(flat), sink);
+  EXPECT_EQ(a.positions.size(), 24u);  // 8 corners x 3 face normals each
+  EXPECT_EQ(a.triangleCount(), 12u);
+  std::string smooth = cube;
+  smooth.replace(smooth.find("CREASE"), 6, "creaseAngle 3.2");
+  TriMesh b = buildIndexedFaceSet(*firstGeometry(smooth), sink);
+  EXPECT_EQ(b.positions.size(), 8u);
+  for (std::size_t v = 0; v < b.positions.size(); ++v) {
+    // Each smoothed normal points away from the cube's centre.
+    EXPECT_GT(dot(b.normals[v], b.positions[v] - Vec3(0.5f, 0.5f, 0.5f)), 0.5f);
+    EXPECT_EQ(b.positions[v], cubePoints()[b.source_coord[v]]);
+  }
+}
+
+TEST(Geom, IndexedFaceSetOrientationColorsAndTexCoords) {
+  DiagnosticSink sink;
+  // One clockwise quad in z = 0 (ccw FALSE): its front faces +Z after flipping; per-face color.
+  TriMesh m = buildIndexedFaceSet(
+      *firstGeometry("IndexedFaceSet { ccw FALSE solid FALSE colorPerVertex FALSE color Color { color [ 1 0 0 ] }"
+                     " coord Coordinate { point [ 0 0 0, 0 2 0, 4 2 0, 4 0 0 ] } coordIndex [ 0 1 2 3 ] }"),
+      sink);
+  ASSERT_EQ(m.triangleCount(), 2u);
+  EXPECT_FALSE(m.solid);
+  for (std::size_t t = 0; t < 2; ++t) {
+    Vec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]], c = m.positions[m.indices[3 * t + 2]];
+    EXPECT_GT(cross(b - a, c - a).z, 0);  // counter-clockwise seen from +Z
+  }
+  // The points 0 1 2 3 go clockwise seen from +Z, so with ccw FALSE the face's normal is +Z.
+  EXPECT_NEAR(m.normals[0].z, 1.0f, kEps);
+  EXPECT_EQ(m.colors[0], Vec3(1, 0, 0));
+  // Default texture mapping (clause 6.23): S along X (size 4) from 0 to 1, T along Y (size 2)
+  // from 0 to 2/4.
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    EXPECT_NEAR(m.texcoords[v][0], m.positions[v].x / 4, kEps);
+    EXPECT_NEAR(m.texcoords[v][1], m.positions[v].y / 4, kEps);
+  }
+  EXPECT_FALSE(m.explicit_texcoords);
+}
+
+TEST(Geom, IndexedFaceSetBadIndexIsAWarning) {
+  DiagnosticSink sink;
+  TriMesh m = buildIndexedFaceSet(
+      *firstGeometry("IndexedFaceSet { coord Coordinate { point [ 0 0 0, 1 0 0, 0 1 0 ] } coordIndex [ 0 1 2 -1 0 1 7 ] }"),
+      sink);
+  EXPECT_EQ(m.triangleCount(), 1u);
+  ASSERT_EQ(sink.warningCount(), 1u);
+  EXPECT_NE(sink.diagnostics()[0].message.find("coordIndex 7 (position 6) is past the 3 points"), std::string::npos);
+}
+
+TEST(Geom, Primitives) {
+  DiagnosticSink sink;
+  TriMesh box;
+  ASSERT_TRUE(buildPrimitive(*firstGeometry("Box { size 2 4 6 }"), box, sink));
+  EXPECT_EQ(box.positions.size(), 24u);
+  EXPECT_EQ(box.triangleCount(), 12u);
+  for (const Vec3& p : box.positions) {
+    EXPECT_NEAR(std::fabs(p.x), 1, kEps);
+    EXPECT_NEAR(std::fabs(p.y), 2, kEps);
+    EXPECT_NEAR(std::fabs(p.z), 3, kEps);
+  }
+  TriMesh sph;
+  MeshOptions o;
+  o.segments = 16;
+  ASSERT_TRUE(buildPrimitive(*firstGeometry("Sphere { radius 2 }"), sph, sink, o));
+  for (std::size_t v = 0; v < sph.positions.size(); ++v) {
+    EXPECT_NEAR(length(sph.positions[v]), 2.0f, 1e-4f);
+    EXPECT_NEAR(dot(sph.normals[v], sph.positions[v] / 2.0f), 1.0f, 1e-4f);
+  }
+  // The texture seam is at -Z (clause 6.44): s = 0 there, s = 0.25 at -X.
+  for (std::size_t v = 0; v < sph.positions.size(); ++v) {
+    const Vec3& p = sph.positions[v];
+    if (std::fabs(p.y) < 1e-3f && std::fabs(sph.texcoords[v][0] - 0.25f) < 1e-6f) {
+      EXPECT_NEAR(p.x, -2.0f, 1e-4f);
+    }
+  }
+  TriMesh cyl;
+  ASSERT_TRUE(buildPrimitive(*firstGeometry("Cylinder { radius 1 height 2 top FALSE }"), cyl, sink, o));
+  // Side: 2 rows of 17 vertices and 16 quads; bottom cap: 1 + 17 vertices and 16 triangles.
+  EXPECT_EQ(cyl.positions.size(), 34u + 18u);
+  EXPECT_EQ(cyl.triangleCount(), 32u + 16u);
+  TriMesh cone;
+  ASSERT_TRUE(buildPrimitive(*firstGeometry("Cone { bottomRadius 1 height 1 }"), cone, sink, o));
+  // The side normal of a cone of slope 1 leans 45 degrees up: y component 1/sqrt(2).
+  EXPECT_NEAR(cone.normals[0].y, 1.0f / std::sqrt(2.0f), 1e-4f);
+}
+
+TEST(Geom, ElevationGridAndExtrusion) {
+  DiagnosticSink sink;
+  TriMesh eg;
+  ASSERT_TRUE(buildPrimitive(*firstGeometry("ElevationGrid { xDimension 3 zDimension 3 xSpacing 2 zSpacing 1 "
+                                            "height [ 0 0 0 0 0 0 0 0 0 ] }"),
+                             eg, sink));
+  EXPECT_EQ(eg.positions.size(), 9u);  // flat: one normal, no splits
+  EXPECT_EQ(eg.triangleCount(), 8u);
+  for (const Vec3& n : eg.normals) EXPECT_NEAR(n.y, 1.0f, kEps);  // counter-clockwise seen from +Y
+  TriMesh ex;
+  ASSERT_TRUE(buildPrimitive(*firstGeometry("Extrusion { }"), ex, sink));
+  // The default Extrusion is a box: cross-section the square of side 2, spine from y 0 to y 1.
+  Vec3 lo(1e9f, 1e9f, 1e9f), hi(-1e9f, -1e9f, -1e9f);
+  for (const Vec3& p : ex.positions)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  EXPECT_NEAR(lo.x, -1, kEps);
+  EXPECT_NEAR(hi.x, 1, kEps);
+  EXPECT_NEAR(lo.y, 0, kEps);
+  EXPECT_NEAR(hi.y, 1, kEps);
+  EXPECT_EQ(ex.triangleCount(), 4u * 2u + 2u * 2u);  // 4 sides and 2 caps, 2 triangles each
+  Vec3 centre(0, 0.5f, 0);
+  for (std::size_t t = 0; t < ex.triangleCount(); ++t) {
+    Vec3 a = ex.positions[ex.indices[3 * t]], b = ex.positions[ex.indices[3 * t + 1]], c = ex.positions[ex.indices[3 * t + 2]];
+    Vec3 n = cross(b - a, c - a);
+    EXPECT_GT(dot(n, (a + b + c) / 3.0f - centre), 0) << "triangle " << t << " faces inward";
+  }
+}
+
+TEST(Geom, TransformHierarchy) {
+  auto p = test::parse(
+      "#VRML V2.0 utf8\n"
+      "Transform { translation 1 0 0 children [\n"
+      "  Transform { rotation 0 0 1 1.5707963 center 1 0 0 scale 2 2 2 children Shape { geometry Box {} } }\n"
+      "  Switch { whichChoice 1 choice [ Shape {} Shape { geometry Sphere {} } ] }\n"
+      "  LOD { level [ Shape { geometry Cone {} } Shape {} ] }\n"
+      "] }\n");
+  ASSERT_FALSE(p.sink.hasErrors()) << p.all();
+  auto items = flattenScene(*p.scene);
+  ASSERT_EQ(items.size(), 3u);
+  EXPECT_EQ(items[1].geometry->type->name, "Sphere");
+  EXPECT_EQ(items[2].geometry->type->name, "Cone");
+  // P' = T * C * R * S * -C * P with T=(1,0,0), C=(1,0,0), R=90 deg about Z, S=2.
+  // For P = (1,1,0): -C -> (0,1,0); S -> (0,2,0); R -> (-2,0,0); C -> (-1,0,0); T -> (0,0,0).
+  Vec3 q = items[0].world.transformPoint({1, 1, 0});
+  EXPECT_NEAR(q.x, 0, 1e-5f);
+  EXPECT_NEAR(q.y, 0, 1e-5f);
+  EXPECT_NEAR(q.z, 0, 1e-5f);
+  EXPECT_EQ(items[0].ancestors.size(), 2u);
+}
+
+}  // namespace
+}  // namespace iface
