@@ -1,1 +1,2 @@
 add_subdirectory(vrml97)
+add_subdirectory(anim)
