@@ -24,3 +24,4 @@ endif()
 iface_add_gtest(geom_test
   SOURCES geom/geom_test.cpp
   DEPS iface_geom iface_vrml97 LABELS rig)
+add_subdirectory(anim)
