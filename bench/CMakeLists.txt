@@ -14,3 +14,6 @@ endfunction()
 iface_add_bench(parse_bench parse_bench.cpp)
 target_link_libraries(parse_bench PRIVATE iface_vrml97)
 
+
+iface_add_bench(anim_bench anim_bench.cpp)
+target_link_libraries(anim_bench PRIVATE iface_anim_parsers benchmark::benchmark)
