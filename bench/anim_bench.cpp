@@ -22,11 +22,11 @@ namespace {
 using namespace iface;
 using namespace iface::anim;
 
-constexpr int kBle = 100;      // expressions
+constexpr int kBle = 100;  // expressions
 constexpr int kGroups = 5;
-constexpr int kActions = 20;   // all playing
-constexpr int kEntries = 5;    // per action
-constexpr int kTerms = 10;     // BLE expressions per named expression
+constexpr int kActions = 20;           // all playing
+constexpr int kEntries = 5;            // per action
+constexpr int kTerms = 10;             // BLE expressions per named expression
 constexpr double kFrame = 1.0 / 60.0;  // Unit: seconds.
 
 struct Scene {
@@ -53,7 +53,8 @@ Scene makeScene() {
   for (int a = 0; a < kActions; ++a) {
     acts += "Action A" + std::to_string(a) + " 0.5 inf 0.5\n";
     for (int e = 0; e < kEntries; ++e) {
-      std::string expr = e % 2 == 0 ? "x" + std::to_string((a + e) % kActions) : "e" + std::to_string((a * 13 + e) % kBle);
+      std::string expr =
+          e % 2 == 0 ? "x" + std::to_string((a + e) % kActions) : "e" + std::to_string((a * 13 + e) % kBle);
       acts += expr + " 0 0.2 inf 0 " + curves[e] + "\n";
     }
   }
@@ -127,10 +128,14 @@ class Recorder : public benchmark::ConsoleReporter {
  private:
   static double toNs(benchmark::TimeUnit u) {
     switch (u) {
-      case benchmark::kNanosecond: return 1.0;
-      case benchmark::kMicrosecond: return 1e3;
-      case benchmark::kMillisecond: return 1e6;
-      case benchmark::kSecond: return 1e9;
+      case benchmark::kNanosecond:
+        return 1.0;
+      case benchmark::kMicrosecond:
+        return 1e3;
+      case benchmark::kMillisecond:
+        return 1e6;
+      case benchmark::kSecond:
+        return 1e9;
     }
     return 1.0;
   }

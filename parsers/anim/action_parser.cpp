@@ -84,7 +84,8 @@ class ActionParser {
   bool parseActionHeader(const Token& kw, ActionDesc& a) {
     const Token& t = lex_.peek();
     if (!t.is(Tok::kName) || t.text == "inf") {
-      sink_.error(t.is(Tok::kEnd) ? kw.loc : t.loc, "expected an action name after 'Action', found " + text::describe(t));
+      sink_.error(t.is(Tok::kEnd) ? kw.loc : t.loc,
+                  "expected an action name after 'Action', found " + text::describe(t));
       return false;
     }
     Token name = lex_.next();
@@ -121,8 +122,8 @@ class ActionParser {
     const Token& c = lex_.peek();
     bool ok = true;
     if (!c.is(Tok::kName) || c.text == "Action") {
-      sink_.error(c.loc, "expected a curve name after the times of entry '" + e.expression + "', found " +
-                             text::describe(c));
+      sink_.error(c.loc,
+                  "expected a curve name after the times of entry '" + e.expression + "', found " + text::describe(c));
       if (c.is(Tok::kName)) return std::nullopt;
       ok = false;
     } else {
@@ -133,8 +134,8 @@ class ActionParser {
       } else {
         std::string list;
         for (std::string_view n : curveNames()) list += (list.empty() ? "" : ", ") + std::string(n);
-        sink_.error(curve.loc, "unknown curve '" + std::string(curve.text) + "'" + didYouMean(curve.text, curveNames()) +
-                                   "; the curves are " + list);
+        sink_.error(curve.loc, "unknown curve '" + std::string(curve.text) + "'" +
+                                   didYouMean(curve.text, curveNames()) + "; the curves are " + list);
         ok = false;
       }
     }

@@ -20,8 +20,7 @@ class SetParser {
     while (!lex_.peek().is(Tok::kEnd) && !sink_.tooManyErrors()) {
       Token t = lex_.next();
       if (!t.is(Tok::kName)) {
-        if (!t.is(Tok::kBad))
-          sink_.error(t.loc, "expected an expression name, found " + text::describe(t));
+        if (!t.is(Tok::kBad)) sink_.error(t.loc, "expected an expression name, found " + text::describe(t));
         skipToName();
         continue;
       }
@@ -133,8 +132,8 @@ class SetParser {
         lex_.next();
         const Token& n = lex_.peek();
         if (!n.is(Tok::kNumber)) {
-          sink_.error(n.loc, "expected a number after '*' in the definition of '" + e.name + "', found " +
-                                 text::describe(n));
+          sink_.error(n.loc,
+                      "expected a number after '*' in the definition of '" + e.name + "', found " + text::describe(n));
           return false;
         }
         term.coefficient *= lex_.next().number;

@@ -9,21 +9,31 @@
 namespace iface::anim::text {
 
 namespace {
-bool isDigit(char c) { return c >= '0' && c <= '9'; }
+bool isDigit(char c) {
+  return c >= '0' && c <= '9';
+}
 bool isNameStart(char c) {
   auto u = static_cast<unsigned char>(c);
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || u >= 0x80;
 }
-bool isNameRest(char c) { return isNameStart(c) || isDigit(c); }
-bool isBlank(char c) { return c == ' ' || c == '\t' || c == ','; }
+bool isNameRest(char c) {
+  return isNameStart(c) || isDigit(c);
+}
+bool isBlank(char c) {
+  return c == ' ' || c == '\t' || c == ',';
+}
 }  // namespace
 
 std::string describe(const Token& t) {
   switch (t.kind) {
-    case Tok::kEnd: return "end of file";
-    case Tok::kNewline: return "end of line";
-    case Tok::kString: return "\"" + std::string(t.text) + "\"";
-    default: return "'" + std::string(t.text) + "'";
+    case Tok::kEnd:
+      return "end of file";
+    case Tok::kNewline:
+      return "end of line";
+    case Tok::kString:
+      return "\"" + std::string(t.text) + "\"";
+    default:
+      return "'" + std::string(t.text) + "'";
   }
 }
 
@@ -111,8 +121,7 @@ Token Lexer::scan() {
         bump();
         while (pos_ < text_.size() && isDigit(text_[pos_])) bump();
       }
-      if ((at(0) == 'e' || at(0) == 'E') &&
-          (isDigit(at(1)) || ((at(1) == '+' || at(1) == '-') && isDigit(at(2))))) {
+      if ((at(0) == 'e' || at(0) == 'E') && (isDigit(at(1)) || ((at(1) == '+' || at(1) == '-') && isDigit(at(2))))) {
         bump();
         if (text_[pos_] == '+' || text_[pos_] == '-') bump();
         while (pos_ < text_.size() && isDigit(text_[pos_])) bump();
@@ -163,13 +172,26 @@ Token Lexer::scan() {
     }
     Tok punct = Tok::kEnd;
     switch (c) {
-      case '[': punct = Tok::kLBracket; break;
-      case ']': punct = Tok::kRBracket; break;
-      case '=': punct = Tok::kEquals; break;
-      case '+': punct = Tok::kPlus; break;
-      case '-': punct = Tok::kMinus; break;
-      case '*': punct = Tok::kStar; break;
-      default: break;
+      case '[':
+        punct = Tok::kLBracket;
+        break;
+      case ']':
+        punct = Tok::kRBracket;
+        break;
+      case '=':
+        punct = Tok::kEquals;
+        break;
+      case '+':
+        punct = Tok::kPlus;
+        break;
+      case '-':
+        punct = Tok::kMinus;
+        break;
+      case '*':
+        punct = Tok::kStar;
+        break;
+      default:
+        break;
     }
     bump();
     if (punct != Tok::kEnd) {

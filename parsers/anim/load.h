@@ -21,8 +21,7 @@
 namespace iface::anim {
 
 // Expression sets into `table` (whose BLE is the rig's). False when an error was reported.
-bool loadExpressions(std::string_view text, const std::string& file_name, ExpressionTable& table,
-                     DiagnosticSink& sink);
+bool loadExpressions(std::string_view text, const std::string& file_name, ExpressionTable& table, DiagnosticSink& sink);
 bool loadExpressionFile(const std::string& path, ExpressionTable& table, DiagnosticSink& sink);
 
 // Actions into `library`, names resolved against `table`. False when an error was reported.

@@ -108,8 +108,9 @@ class ScriptParser {
     if (first.text == "at") return atStatement(first);
     if (first.text == "include") return command(first, live_ ? TimeBase::kNow : base_, live_ ? 0.0 : offset_);
     if (live_ && isCommandWord(first.text)) return command(first, TimeBase::kNow, 0.0);
-    return error(first.loc, "unknown statement '" + std::string(first.text) + "': expected 'group', 'at', 'seed', "
-                            "'end' or 'include'" +
+    return error(first.loc, "unknown statement '" + std::string(first.text) +
+                                "': expected 'group', 'at', 'seed', "
+                                "'end' or 'include'" +
                                 (live_ ? " (or a command: start, stop, alpha, order, speed)" : ""));
   }
 
@@ -254,8 +255,8 @@ class ScriptParser {
         c.groups.emplace_back(g.text);
         c.group_locs.push_back(g.loc);
       }
-      if (c.groups.empty()) return error(lex_.peek().loc, "expected group names after 'order', found " +
-                                                             text::describe(lex_.peek()));
+      if (c.groups.empty())
+        return error(lex_.peek().loc, "expected group names after 'order', found " + text::describe(lex_.peek()));
     }
     ctx_.out.commands.push_back(std::move(c));
     return true;
@@ -285,8 +286,8 @@ class ScriptParser {
   FileId file_;
   Lexer lex_;
   bool live_;
-  TimeBase base_;   // what this file's plain times count from
-  double offset_;   // added to this file's plain times (an include's time)
+  TimeBase base_;  // what this file's plain times count from
+  double offset_;  // added to this file's plain times (an include's time)
   bool top_level_;
   double last_at_ = 0.0;  // the previous `at` time of this file, for `+T`
 };

@@ -20,7 +20,7 @@ void Action::accumulate(double clock, double level, std::uint64_t seed, std::spa
     std::uint64_t s = entry.curve.usesSeed() ? entrySeed(seed, name_hash_, i) : 0;
     auto v = static_cast<float>(entry.curve.evaluate(clock, s) * kc);
     auto c = static_cast<float>(kc);
-    for (const Term* t = terms + entry.term_begin, *end = t + entry.term_count; t != end; ++t) {
+    for (const Term *t = terms + entry.term_begin, *end = t + entry.term_count; t != end; ++t) {
       weights[t->index] += v * t->coefficient;
       coverage[t->index] += c;
     }
@@ -72,8 +72,7 @@ SourceLoc locOr(std::span<const SourceLoc> locs, std::size_t i, SourceLoc fallba
 
 }  // namespace
 
-bool ActionLibrary::add(std::span<const ActionDesc> actions, const ExpressionTable& expressions,
-                        DiagnosticSink& sink) {
+bool ActionLibrary::add(std::span<const ActionDesc> actions, const ExpressionTable& expressions, DiagnosticSink& sink) {
   const std::size_t errors_before = sink.errorCount();
   if (ble_names_.empty()) ble_names_ = expressions.bleNames();
   if (expressions.bleNames() != ble_names_) {
@@ -117,16 +116,19 @@ bool ActionLibrary::add(std::span<const ActionDesc> actions, const ExpressionTab
         entry_ok &= checkDuration(times[k], k == 2, locOr(e.time_locs, static_cast<std::size_t>(k), e.loc),
                                   std::string(kTimeNames[k]) + of_entry, sink);
       if (auto err = checkCurveParams(e.curve.kind, e.curve.params)) {
-        SourceLoc where = err->param == CurveParamError::kWholeCurve ? e.curve.loc
-                                                                     : locOr(e.curve.param_locs, err->param, e.curve.loc);
+        SourceLoc where = err->param == CurveParamError::kWholeCurve
+                              ? e.curve.loc
+                              : locOr(e.curve.param_locs, err->param, e.curve.loc);
         sink.error(where.valid() ? where : e.loc, err->message);
         entry_ok = false;
       }
       ActionEntry entry;
       entry.term_begin = static_cast<std::uint32_t>(a.terms_.size());
       if (!expressions.appendTerms(e.expression, a.terms_)) {
-        sink.error(e.loc, "unknown expression '" + e.expression + "': not a BLE expression of the rig nor a named "
-                          "expression" + expressions.suggest(e.expression));
+        sink.error(e.loc, "unknown expression '" + e.expression +
+                              "': not a BLE expression of the rig nor a named "
+                              "expression" +
+                              expressions.suggest(e.expression));
         entry_ok = false;
       }
       entry.term_count = static_cast<std::uint32_t>(a.terms_.size() - entry.term_begin);

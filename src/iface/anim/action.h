@@ -27,8 +27,8 @@
 namespace iface::anim {
 
 struct ActionEntry {
-  Envelope envelope;  // on the action's clock
-  Curve curve;        // on the action's clock
+  Envelope envelope;             // on the action's clock
+  Curve curve;                   // on the action's clock
   std::uint32_t term_begin = 0;  // the entry's expression: terms [term_begin, term_begin + term_count)
   std::uint32_t term_count = 0;  // of Action::terms()
 };

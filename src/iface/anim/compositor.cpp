@@ -42,7 +42,8 @@ void Compositor::reorder(std::span<const std::uint32_t> groups) {
   // The places the listed groups hold, ascending; then fill them in the listed order.
   std::size_t k = 0;
   for (std::size_t pos = 0; pos < order_.size(); ++pos)
-    if (std::find(groups.begin(), groups.end(), order_[pos]) != groups.end()) scratch_[k++] = static_cast<std::uint32_t>(pos);
+    if (std::find(groups.begin(), groups.end(), order_[pos]) != groups.end())
+      scratch_[k++] = static_cast<std::uint32_t>(pos);
   for (std::size_t i = 0; i < k; ++i) order_[scratch_[i]] = groups[i];
 }
 

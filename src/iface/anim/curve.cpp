@@ -13,18 +13,19 @@ namespace iface::anim {
 
 namespace {
 
-constexpr std::array<std::string_view, kCurveKindCount> kNames = {"constant", "linear", "spline", "sine",
+constexpr std::array<std::string_view, kCurveKindCount> kNames = {"constant", "linear",  "spline", "sine",
                                                                   "cosine",   "impulse", "noise"};
-constexpr std::array<std::string_view, kCurveKindCount> kSignatures = {
-    "value",
-    "(time value) pairs",
-    "(time value) pairs",
-    "amplitude frequency [phase [offset]]",
-    "amplitude frequency [phase [offset]]",
-    "interval jitter width",
-    "frequency amplitude"};
+constexpr std::array<std::string_view, kCurveKindCount> kSignatures = {"value",
+                                                                       "(time value) pairs",
+                                                                       "(time value) pairs",
+                                                                       "amplitude frequency [phase [offset]]",
+                                                                       "amplitude frequency [phase [offset]]",
+                                                                       "interval jitter width",
+                                                                       "frequency amplitude"};
 
-std::string num(double v) { return formatDouble(v); }
+std::string num(double v) {
+  return formatDouble(v);
+}
 
 std::vector<CurveKey> makeKeys(std::span<const double> tv) {
   std::vector<CurveKey> keys(tv.size() / 2);
@@ -50,7 +51,9 @@ std::size_t segmentAfter(std::span<const CurveKey> keys, double t) {
 
 }  // namespace
 
-std::string_view curveName(CurveKind kind) { return kNames[static_cast<std::size_t>(kind)]; }
+std::string_view curveName(CurveKind kind) {
+  return kNames[static_cast<std::size_t>(kind)];
+}
 
 std::optional<CurveKind> curveFromName(std::string_view name) {
   for (std::size_t i = 0; i < kNames.size(); ++i)
@@ -58,9 +61,13 @@ std::optional<CurveKind> curveFromName(std::string_view name) {
   return std::nullopt;
 }
 
-std::span<const std::string_view> curveNames() { return kNames; }
+std::span<const std::string_view> curveNames() {
+  return kNames;
+}
 
-std::string_view curveSignature(CurveKind kind) { return kSignatures[static_cast<std::size_t>(kind)]; }
+std::string_view curveSignature(CurveKind kind) {
+  return kSignatures[static_cast<std::size_t>(kind)];
+}
 
 std::optional<CurveParamError> checkCurveParams(CurveKind kind, std::span<const double> p) {
   const std::string name(curveName(kind));
@@ -70,11 +77,13 @@ std::optional<CurveParamError> checkCurveParams(CurveKind kind, std::span<const 
   auto found = [&](const char* what) { return ", found " + std::to_string(n) + " " + what; };
 
   for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(p[i])) return at(i, "parameter " + std::to_string(i + 1) + " of curve '" + name + "' must be finite");
+    if (!std::isfinite(p[i]))
+      return at(i, "parameter " + std::to_string(i + 1) + " of curve '" + name + "' must be finite");
 
   switch (kind) {
     case CurveKind::kConstant:
-      if (n != 1) return whole("curve 'constant' takes 1 parameter (value)" + found(n == 1 ? "parameter" : "parameters"));
+      if (n != 1)
+        return whole("curve 'constant' takes 1 parameter (value)" + found(n == 1 ? "parameter" : "parameters"));
       return std::nullopt;
     case CurveKind::kLinear:
     case CurveKind::kSpline:
@@ -121,13 +130,20 @@ std::optional<Curve> Curve::make(CurveKind kind, std::span<const double> p) {
   if (checkCurveParams(kind, p)) return std::nullopt;
   auto opt = [&](std::size_t i) { return i < p.size() ? p[i] : 0.0; };
   switch (kind) {
-    case CurveKind::kConstant: return constant(p[0]);
-    case CurveKind::kLinear: return linear(p);
-    case CurveKind::kSpline: return spline(p);
-    case CurveKind::kSine: return sine(p[0], p[1], opt(2), opt(3));
-    case CurveKind::kCosine: return cosine(p[0], p[1], opt(2), opt(3));
-    case CurveKind::kImpulse: return impulse(p[0], p[1], p[2]);
-    case CurveKind::kNoise: return noise(p[0], p[1]);
+    case CurveKind::kConstant:
+      return constant(p[0]);
+    case CurveKind::kLinear:
+      return linear(p);
+    case CurveKind::kSpline:
+      return spline(p);
+    case CurveKind::kSine:
+      return sine(p[0], p[1], opt(2), opt(3));
+    case CurveKind::kCosine:
+      return cosine(p[0], p[1], opt(2), opt(3));
+    case CurveKind::kImpulse:
+      return impulse(p[0], p[1], p[2]);
+    case CurveKind::kNoise:
+      return noise(p[0], p[1]);
   }
   return std::nullopt;
 }
@@ -195,7 +211,8 @@ double Curve::impulseCenter(std::int64_t slot, double interval_s, double jitter_
 double Curve::evaluate(double t, std::uint64_t seed) const {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   switch (kind_) {
-    case CurveKind::kConstant: return p_[0];
+    case CurveKind::kConstant:
+      return p_[0];
     case CurveKind::kLinear:
     case CurveKind::kSpline: {
       std::size_t i = segmentAfter(keys_, t);
@@ -211,8 +228,10 @@ double Curve::evaluate(double t, std::uint64_t seed) const {
       double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
       return h00 * a.v + h10 * dt * a.m + h01 * b.v + h11 * dt * b.m;
     }
-    case CurveKind::kSine: return p_[3] + p_[0] * std::sin(kTwoPi * (p_[1] * t + p_[2]));
-    case CurveKind::kCosine: return p_[3] + p_[0] * std::cos(kTwoPi * (p_[1] * t + p_[2]));
+    case CurveKind::kSine:
+      return p_[3] + p_[0] * std::sin(kTwoPi * (p_[1] * t + p_[2]));
+    case CurveKind::kCosine:
+      return p_[3] + p_[0] * std::cos(kTwoPi * (p_[1] * t + p_[2]));
     case CurveKind::kImpulse: {
       double interval = p_[0], width = p_[2];
       auto slot = static_cast<std::int64_t>(std::floor(t / interval));
@@ -221,7 +240,8 @@ double Curve::evaluate(double t, std::uint64_t seed) const {
       // A raised-cosine (Hann) bump: 1 at the centre, 1/2 a quarter width away, 0 at the edges.
       return 0.5 * (1.0 + std::cos(kTwoPi * d / width));
     }
-    case CurveKind::kNoise: return p_[1] * perlinNoise1(p_[0] * t, seed);
+    case CurveKind::kNoise:
+      return p_[1] * perlinNoise1(p_[0] * t, seed);
   }
   return 0.0;
 }

@@ -21,7 +21,7 @@ namespace iface::anim {
 
 struct CurveDesc {
   CurveKind kind = CurveKind::kConstant;
-  SourceLoc loc;                      // the curve's name
+  SourceLoc loc;  // the curve's name
   std::vector<double> params;
   std::vector<SourceLoc> param_locs;  // one per parameter (may be left empty by programs)
 };
@@ -38,10 +38,10 @@ struct EntryDesc {
 // `Action NAME Tin Tdur Tout` followed by its entries.
 struct ActionDesc {
   std::string name;
-  SourceLoc loc;  // the action name
-  double fade_in = 0.0;     // Unit: seconds.
-  double hold = kForever;   // Unit: seconds; may be kForever.
-  double fade_out = 0.0;    // Unit: seconds.
+  SourceLoc loc;           // the action name
+  double fade_in = 0.0;    // Unit: seconds.
+  double hold = kForever;  // Unit: seconds; may be kForever.
+  double fade_out = 0.0;   // Unit: seconds.
   std::array<SourceLoc, 3> time_locs{};
   std::vector<EntryDesc> entries;
 };
@@ -88,17 +88,17 @@ enum class TimeBase : std::uint8_t {
 struct CommandDesc {
   CommandKind kind = CommandKind::kStart;
   TimeBase base = TimeBase::kStart;
-  double time = 0.0;  // Unit: seconds after the base.
-  SourceLoc loc;      // the command word
+  double time = 0.0;   // Unit: seconds after the base.
+  SourceLoc loc;       // the command word
   std::string action;  // start, stop, speed
   SourceLoc action_loc;
   std::string group;  // start, alpha
   SourceLoc group_loc;
   double value = 1.0;  // alpha: the target alpha; speed and start: the clock rate (1 = normal)
   SourceLoc value_loc;
-  double over = 0.0;   // alpha: the ramp's duration. Unit: seconds.
+  double over = 0.0;  // alpha: the ramp's duration. Unit: seconds.
   SourceLoc over_loc;
-  bool loop = false;   // start: restart the action each time it ends
+  bool loop = false;                // start: restart the action each time it ends
   std::vector<std::string> groups;  // order
   std::vector<SourceLoc> group_locs;
 };
@@ -111,7 +111,7 @@ struct GroupDesc {
 };
 
 struct ScriptDesc {
-  std::vector<GroupDesc> groups;  // in declaration order: the initial group order
+  std::vector<GroupDesc> groups;      // in declaration order: the initial group order
   std::vector<CommandDesc> commands;  // in file order (includes expanded in place)
   std::optional<std::uint64_t> seed;  // `seed N`
   std::optional<double> end;          // `end T`: the scene's length. Unit: seconds.

@@ -11,10 +11,10 @@ namespace iface::anim {
 inline constexpr double kForever = std::numeric_limits<double>::infinity();
 
 struct Envelope {
-  double start = 0.0;       // Tst: the level is 0 before it. Unit: seconds (of the action's clock).
-  double fade_in = 0.0;     // Tin: linear ramp 0 -> 1. Unit: seconds; finite, >= 0.
-  double hold = kForever;   // Tdur: level 1. Unit: seconds; >= 0, may be kForever.
-  double fade_out = 0.0;    // Tout: linear ramp 1 -> 0. Unit: seconds; finite, >= 0.
+  double start = 0.0;      // Tst: the level is 0 before it. Unit: seconds (of the action's clock).
+  double fade_in = 0.0;    // Tin: linear ramp 0 -> 1. Unit: seconds; finite, >= 0.
+  double hold = kForever;  // Tdur: level 1. Unit: seconds; >= 0, may be kForever.
+  double fade_out = 0.0;   // Tout: linear ramp 1 -> 0. Unit: seconds; finite, >= 0.
 
   // The level in [0, 1] at time t (same clock as start). Right-continuous at every edge: with
   // Tin = 0 the level is 1 at t = start; with Tout = 0 it is 0 at the end of the hold. At the end

@@ -103,8 +103,8 @@ bool ExpressionTable::add(const ExpressionSetDesc& set, DiagnosticSink& sink) {
       if (e.weights.size() != n) {
         sink.error(e.weights_loc.valid() ? e.weights_loc : e.loc,
                    "expression '" + e.name + "' has " + std::to_string(e.weights.size()) + " weight" +
-                       (e.weights.size() == 1 ? "" : "s") + "; the rig has " + std::to_string(n) +
-                       " BLE expression" + (n == 1 ? "" : "s"));
+                       (e.weights.size() == 1 ? "" : "s") + "; the rig has " + std::to_string(n) + " BLE expression" +
+                       (n == 1 ? "" : "s"));
         ok = false;
       } else {
         for (std::size_t k = 0; k < n; ++k) {

@@ -55,7 +55,9 @@ class ExpressionTable {
   std::string suggest(std::string_view name) const;
 
  private:
-  std::span<const double> namedRow(std::size_t i) const { return {named_weights_.data() + i * ble_.size(), ble_.size()}; }
+  std::span<const double> namedRow(std::size_t i) const {
+    return {named_weights_.data() + i * ble_.size(), ble_.size()};
+  }
 
   std::vector<std::string> ble_;
   std::vector<std::string> named_;

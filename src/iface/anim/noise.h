@@ -9,7 +9,9 @@ namespace iface::anim {
 
 // Perlin's improved fade curve 6t^5 - 15t^4 + 10t^3: 0 at 0, 1 at 1, first and second
 // derivatives 0 at both ends (so the noise is C2).
-constexpr double noiseFade(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
+constexpr double noiseFade(double t) {
+  return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
 
 // The gradient (slope) of the noise at the integer lattice point i, uniform in [-1, 1). It is
 // picked by hashing (seed, i), in place of Perlin's 256-entry permutation table: same role, no

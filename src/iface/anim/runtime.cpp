@@ -83,9 +83,13 @@ void Runtime::stop(std::uint32_t action) {
   apply(c, time_);
 }
 
-void Runtime::setAlpha(std::uint32_t group, double alpha, double over) { compositor_.setAlpha(group, alpha, time_, over); }
+void Runtime::setAlpha(std::uint32_t group, double alpha, double over) {
+  compositor_.setAlpha(group, alpha, time_, over);
+}
 
-void Runtime::setOrder(std::span<const std::uint32_t> groups) { compositor_.reorder(groups); }
+void Runtime::setOrder(std::span<const std::uint32_t> groups) {
+  compositor_.reorder(groups);
+}
 
 void Runtime::setSpeed(std::uint32_t action, double speed) {
   Command c;
@@ -163,8 +167,12 @@ void Runtime::apply(const Command& c, double t) {
         inst.speed = c.value;
       }
       break;
-    case CommandKind::kAlpha: compositor_.setAlpha(c.group, c.value, t, c.over); break;
-    case CommandKind::kOrder: compositor_.reorder(c.groups); break;
+    case CommandKind::kAlpha:
+      compositor_.setAlpha(c.group, c.value, t, c.over);
+      break;
+    case CommandKind::kOrder:
+      compositor_.reorder(c.groups);
+      break;
   }
 }
 

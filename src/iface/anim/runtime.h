@@ -112,11 +112,11 @@ class Runtime {
   struct Instance {
     std::uint32_t action = 0;
     std::uint32_t group = 0;
-    double anchor_time = 0.0;   // runtime time at which the clock was anchor_clock
+    double anchor_time = 0.0;  // runtime time at which the clock was anchor_clock
     double anchor_clock = 0.0;
     double speed = 1.0;
     bool loop = false;
-    bool stopped = false;       // interrupted: level falls from stop_level at stop_clock
+    bool stopped = false;  // interrupted: level falls from stop_level at stop_clock
     double stop_clock = 0.0;
     double stop_level = 0.0;
   };

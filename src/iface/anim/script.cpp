@@ -83,8 +83,8 @@ std::optional<Script> compileScript(const ScriptDesc& desc, const ActionLibrary&
         if (a && d.loop) {
           double len = library[*a].length();
           if (!(std::isfinite(len) && len > 0)) {
-            sink.error(d.action_loc, "'loop' needs an action of finite, non-zero length; '" + d.action +
-                                         "' lasts " + formatDouble(len) + " s");
+            sink.error(d.action_loc, "'loop' needs an action of finite, non-zero length; '" + d.action + "' lasts " +
+                                         formatDouble(len) + " s");
             ok = false;
           }
         }
@@ -151,10 +151,15 @@ double naturalDuration(const Script& script, const ActionLibrary& library) {
       case CommandKind::kStart:
         if (!c.loop && c.value > 0) extend(c.time + library[c.action].length() / c.value);
         break;
-      case CommandKind::kStop: extend(c.time + library[c.action].envelope().fade_out); break;
-      case CommandKind::kAlpha: extend(c.time + c.over); break;
+      case CommandKind::kStop:
+        extend(c.time + library[c.action].envelope().fade_out);
+        break;
+      case CommandKind::kAlpha:
+        extend(c.time + c.over);
+        break;
       case CommandKind::kOrder:
-      case CommandKind::kSpeed: break;
+      case CommandKind::kSpeed:
+        break;
     }
   }
   return end;

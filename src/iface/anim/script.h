@@ -18,12 +18,12 @@ namespace iface::anim {
 struct Command {
   CommandKind kind = CommandKind::kStart;
   TimeBase base = TimeBase::kStart;
-  double time = 0.0;            // Unit: seconds after the base.
-  std::uint32_t action = 0;     // start, stop, speed: index in the ActionLibrary
-  std::uint32_t group = 0;      // start, alpha: index in Script::groups (in a Runtime: its group index)
-  double value = 1.0;           // alpha: target alpha in [0, 1]; start, speed: clock rate >= 0
-  double over = 0.0;            // alpha: ramp duration. Unit: seconds.
-  bool loop = false;            // start
+  double time = 0.0;                  // Unit: seconds after the base.
+  std::uint32_t action = 0;           // start, stop, speed: index in the ActionLibrary
+  std::uint32_t group = 0;            // start, alpha: index in Script::groups (in a Runtime: its group index)
+  double value = 1.0;                 // alpha: target alpha in [0, 1]; start, speed: clock rate >= 0
+  double over = 0.0;                  // alpha: ramp duration. Unit: seconds.
+  bool loop = false;                  // start
   std::vector<std::uint32_t> groups;  // order: distinct group indices
   SourceLoc loc;
 };
@@ -40,7 +40,7 @@ struct Script {
   std::vector<ScriptGroup> groups;  // declared groups in declaration order, then the undeclared ones
   std::vector<Command> commands;    // in file order (the runtime plays equal times in this order)
   std::optional<std::uint64_t> seed;
-  std::optional<double> end;        // Unit: seconds.
+  std::optional<double> end;  // Unit: seconds.
 };
 
 // Resolves and validates a script description. Checks: alphas in [0, 1], durations and speeds

@@ -20,7 +20,7 @@ struct WeightTimeline {
   std::vector<std::string> names;  // the BLE, in rig order
   double fps = 0.0;                // Unit: frames per second.
   std::size_t frames = 0;
-  std::vector<float> weights;      // frames rows of names.size() weights
+  std::vector<float> weights;  // frames rows of names.size() weights
 
   double time(std::size_t frame) const { return static_cast<double>(frame) / fps; }  // Unit: seconds.
   std::span<const float> frame(std::size_t i) const { return {weights.data() + i * names.size(), names.size()}; }

@@ -1,15 +1,16 @@
 // The action language (paper 4.1): syntax, every diagnostic with its exact line and column
 // (counted by hand), recovery, and the paper's Sneeze as printed.
+#include "parsers/anim/action_parser.h"
+
 #include <gtest/gtest.h>
 
-#include "parsers/anim/action_parser.h"
 #include "unit/anim/helpers.h"
 
 namespace iface::anim {
 namespace {
 
-using ::testing::ElementsAre;
 using test::errors;
+using ::testing::ElementsAre;
 
 const std::vector<std::string> kBle = {"a", "b", "smile"};
 

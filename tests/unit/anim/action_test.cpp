@@ -43,7 +43,7 @@ b 0 2 inf 0 constant 1  # its own fade in over 2 s
   w = act.evaluate(2.0, 3);
   EXPECT_NEAR(w[0], 0.8, kTol);
   EXPECT_NEAR(w[1], 1.0, kTol);
-  w = act.evaluate(3.5, 3);                   // action fading out: 1 - (3.5 - 3) / 1
+  w = act.evaluate(3.5, 3);  // action fading out: 1 - (3.5 - 3) / 1
   EXPECT_NEAR(w[0], 0.8 * 0.5, kTol);
   w = act.evaluate(4.0, 3);
   EXPECT_EQ(w[0], 0.0f);
@@ -56,9 +56,9 @@ both 0 0 inf 0 constant 2
 neg 0 0 inf 0 constant 0.5
 )");
   auto w = (*lib)[0].evaluate(1.0, 3);
-  EXPECT_NEAR(w[0], 2.0, kTol);               // both: 2 * 1
+  EXPECT_NEAR(w[0], 2.0, kTol);                 // both: 2 * 1
   EXPECT_NEAR(w[1], 2 * 0.5 + 0.5 * -1, kTol);  // both: 2 * 0.5, neg: 0.5 * -1 = 0.5
-  EXPECT_NEAR(w[2], 0.5 * 2, kTol);           // neg: 0.5 * 2
+  EXPECT_NEAR(w[2], 0.5 * 2, kTol);             // neg: 0.5 * 2
   auto driven = (*lib)[0].driven();
   EXPECT_EQ(std::vector<std::uint32_t>(driven.begin(), driven.end()), (std::vector<std::uint32_t>{0, 1, 2}));
 }
@@ -70,12 +70,12 @@ a 0 2 inf 0 constant 5
 b 0 0 inf 0 constant 0     # drives b at 0: covers it
 )");
   std::vector<float> w(3, 0.0f), c(3, 0.0f);
-  (*lib)[0].accumulate(1.0, 0.5, 0, w, c);   // entry a at 1/2, action level 0.5
+  (*lib)[0].accumulate(1.0, 0.5, 0, w, c);  // entry a at 1/2, action level 0.5
   EXPECT_NEAR(w[0], 5 * 0.5 * 0.5, kTol);
   EXPECT_NEAR(c[0], 0.25, kTol);
   EXPECT_EQ(w[1], 0.0f);
   EXPECT_NEAR(c[1], 0.5, kTol);
-  EXPECT_EQ(c[2], 0.0f);                     // c is not driven
+  EXPECT_EQ(c[2], 0.0f);  // c is not driven
 }
 
 }  // namespace

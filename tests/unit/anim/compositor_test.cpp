@@ -1,11 +1,12 @@
 // Composition (paper 4.3): W_scene = W_scene * alpha + W_group * (1 - alpha) for each group in
 // order, with the per-expression coverage of compositor.h. Every expectation is the formula
 // worked out by hand.
+#include "iface/anim/compositor.h"
+
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "iface/anim/compositor.h"
 #include "unit/anim/helpers.h"
 
 namespace iface::anim {

@@ -1,11 +1,12 @@
 // Every curve kind against values worked out by hand from its definition (curve.h, noise.h,
 // docs/animation.md).
+#include "iface/anim/curve.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "iface/anim/curve.h"
 #include "iface/anim/noise.h"
 
 namespace iface::anim {
@@ -23,13 +24,13 @@ TEST(Curve, ConstantIsItsValueAtAnyTime) {
 TEST(Curve, LinearInterpolatesBetweenKeysAndHoldsOutside) {
   const std::vector<double> keys = {0, 0, 2, 4, 3, 1};  // (0,0) (2,4) (3,1)
   Curve c = Curve::linear(keys);
-  EXPECT_NEAR(c.evaluate(1.0), 2.0, kEps);   // 0 + (4 - 0) * (1 - 0) / 2
-  EXPECT_NEAR(c.evaluate(2.5), 2.5, kEps);   // 4 + (1 - 4) * 0.5
-  EXPECT_NEAR(c.evaluate(0.5), 1.0, kEps);   // 4 * 0.25
-  EXPECT_EQ(c.evaluate(2.0), 4.0);           // exactly on a key
+  EXPECT_NEAR(c.evaluate(1.0), 2.0, kEps);  // 0 + (4 - 0) * (1 - 0) / 2
+  EXPECT_NEAR(c.evaluate(2.5), 2.5, kEps);  // 4 + (1 - 4) * 0.5
+  EXPECT_NEAR(c.evaluate(0.5), 1.0, kEps);  // 4 * 0.25
+  EXPECT_EQ(c.evaluate(2.0), 4.0);          // exactly on a key
   EXPECT_EQ(c.evaluate(3.0), 1.0);
-  EXPECT_EQ(c.evaluate(-1.0), 0.0);          // before the first key: its value
-  EXPECT_EQ(c.evaluate(10.0), 1.0);          // after the last key: its value
+  EXPECT_EQ(c.evaluate(-1.0), 0.0);  // before the first key: its value
+  EXPECT_EQ(c.evaluate(10.0), 1.0);  // after the last key: its value
 }
 
 TEST(Curve, LinearWithOneKeyIsConstant) {
@@ -45,11 +46,11 @@ const std::vector<double> kSneezeKeys = {0, 0, 3.5, 1, 4, -2, 5, -2, 7, 0};
 TEST(Curve, SplineTangentsAreCatmullRomWithFlatEnds) {
   Curve c = Curve::spline(kSneezeKeys);
   ASSERT_EQ(c.keys().size(), 5u);
-  EXPECT_EQ(c.keys()[0].m, 0.0);                       // end key: flat
-  EXPECT_NEAR(c.keys()[1].m, -0.5, kEps);              // (-2 - 0) / (4 - 0)
-  EXPECT_NEAR(c.keys()[2].m, -2.0, kEps);              // (-2 - 1) / (5 - 3.5)
-  EXPECT_NEAR(c.keys()[3].m, 2.0 / 3.0, kEps);         // (0 - -2) / (7 - 4)
-  EXPECT_EQ(c.keys()[4].m, 0.0);                       // end key: flat
+  EXPECT_EQ(c.keys()[0].m, 0.0);                // end key: flat
+  EXPECT_NEAR(c.keys()[1].m, -0.5, kEps);       // (-2 - 0) / (4 - 0)
+  EXPECT_NEAR(c.keys()[2].m, -2.0, kEps);       // (-2 - 1) / (5 - 3.5)
+  EXPECT_NEAR(c.keys()[3].m, 2.0 / 3.0, kEps);  // (0 - -2) / (7 - 4)
+  EXPECT_EQ(c.keys()[4].m, 0.0);                // end key: flat
 }
 
 TEST(Curve, SplinePassesThroughItsKeysExactly) {
@@ -65,10 +66,10 @@ TEST(Curve, SplineMidpointsFollowTheHermiteFormula) {
   // At the middle of a segment of length D the Hermite basis gives
   //   p = (v0 + v1) / 2 + D (m0 - m1) / 8.
   Curve c = Curve::spline(kSneezeKeys);
-  EXPECT_NEAR(c.evaluate(1.75), 0.5 + 3.5 * (0.0 - -0.5) / 8, kEps);       // 0.71875
-  EXPECT_NEAR(c.evaluate(3.75), -0.5 + 0.5 * (-0.5 - -2.0) / 8, kEps);     // -0.40625
+  EXPECT_NEAR(c.evaluate(1.75), 0.5 + 3.5 * (0.0 - -0.5) / 8, kEps);        // 0.71875
+  EXPECT_NEAR(c.evaluate(3.75), -0.5 + 0.5 * (-0.5 - -2.0) / 8, kEps);      // -0.40625
   EXPECT_NEAR(c.evaluate(4.5), -2.0 + 1.0 * (-2.0 - 2.0 / 3.0) / 8, kEps);  // -2.3333...
-  EXPECT_NEAR(c.evaluate(6.0), -1.0 + 2.0 * (2.0 / 3.0 - 0.0) / 8, kEps);  // -0.8333...
+  EXPECT_NEAR(c.evaluate(6.0), -1.0 + 2.0 * (2.0 / 3.0 - 0.0) / 8, kEps);   // -0.8333...
 }
 
 TEST(Curve, SplineIsC1AtTheKeysAndAtTheHolds) {
@@ -90,9 +91,9 @@ TEST(Curve, SplineIsC1AtTheKeysAndAtTheHolds) {
 TEST(Curve, SineWithAmplitudeFrequencyPhaseOffset) {
   Curve c = Curve::sine(2.0, 0.5, 0.0, 1.0);  // 1 + 2 sin(2 pi 0.5 t)
   EXPECT_NEAR(c.evaluate(0.0), 1.0, kEps);
-  EXPECT_NEAR(c.evaluate(0.5), 3.0, kEps);   // sin(pi/2) = 1
-  EXPECT_NEAR(c.evaluate(1.0), 1.0, kEps);   // sin(pi) = 0
-  EXPECT_NEAR(c.evaluate(1.5), -1.0, kEps);  // sin(3 pi/2) = -1
+  EXPECT_NEAR(c.evaluate(0.5), 3.0, kEps);           // sin(pi/2) = 1
+  EXPECT_NEAR(c.evaluate(1.0), 1.0, kEps);           // sin(pi) = 0
+  EXPECT_NEAR(c.evaluate(1.5), -1.0, kEps);          // sin(3 pi/2) = -1
   Curve quarter = Curve::sine(2.0, 0.5, 0.25, 1.0);  // a quarter period ahead
   EXPECT_NEAR(quarter.evaluate(0.0), 3.0, kEps);
   auto made = Curve::make(CurveKind::kSine, std::vector<double>{1.0, 2.0});  // phase 0, offset 0
@@ -112,10 +113,10 @@ TEST(Curve, CosineWithAmplitudeFrequencyPhaseOffset) {
 TEST(Curve, ImpulseWithoutJitterPulsesInTheMiddleOfEachInterval) {
   // Interval 4 s, no jitter, width 0.4 s: centres at 2, 6, 10, ...
   Curve c = Curve::impulse(4.0, 0.0, 0.4);
-  EXPECT_NEAR(c.evaluate(2.0), 1.0, kEps);   // centre
-  EXPECT_NEAR(c.evaluate(1.9), 0.5, kEps);   // a quarter width before: (1 + cos(-pi/2)) / 2
+  EXPECT_NEAR(c.evaluate(2.0), 1.0, kEps);  // centre
+  EXPECT_NEAR(c.evaluate(1.9), 0.5, kEps);  // a quarter width before: (1 + cos(-pi/2)) / 2
   EXPECT_NEAR(c.evaluate(2.1), 0.5, kEps);
-  EXPECT_EQ(c.evaluate(1.8), 0.0);           // edge of the pulse
+  EXPECT_EQ(c.evaluate(1.8), 0.0);  // edge of the pulse
   EXPECT_EQ(c.evaluate(0.0), 0.0);
   EXPECT_EQ(c.evaluate(4.0), 0.0);
   EXPECT_NEAR(c.evaluate(6.0), 1.0, kEps);
@@ -167,7 +168,7 @@ TEST(Curve, ImpulseIsDeterministicForASeed) {
 TEST(Noise, FadeCurveValues) {
   EXPECT_EQ(noiseFade(0.0), 0.0);
   EXPECT_EQ(noiseFade(1.0), 1.0);
-  EXPECT_EQ(noiseFade(0.5), 0.5);          // 6/32 - 15/16 + 10/8 = 0.1875 - 0.9375 + 1.25
+  EXPECT_EQ(noiseFade(0.5), 0.5);           // 6/32 - 15/16 + 10/8 = 0.1875 - 0.9375 + 1.25
   EXPECT_EQ(noiseFade(0.25), 0.103515625);  // 6/1024 - 15/256 + 10/64
 }
 

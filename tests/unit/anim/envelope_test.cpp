@@ -1,14 +1,14 @@
 // The envelope of paper figure 5 at each of its edges, worked out by hand.
-#include <gtest/gtest.h>
-
 #include "iface/anim/envelope.h"
+
+#include <gtest/gtest.h>
 
 namespace iface::anim {
 namespace {
 
 TEST(Envelope, EveryEdge) {
   const Envelope e{1.0, 2.0, 3.0, 4.0};  // Tst 1, Tin 2, Tdur 3, Tout 4
-  EXPECT_EQ(e.level(0.0), 0.0);   // before Tst: 0 whatever the curve
+  EXPECT_EQ(e.level(0.0), 0.0);          // before Tst: 0 whatever the curve
   EXPECT_EQ(e.level(0.999), 0.0);
   EXPECT_EQ(e.level(1.0), 0.0);   // at Tst: the fade in starts from 0
   EXPECT_EQ(e.level(2.0), 0.5);   // (2 - 1) / 2

@@ -1,14 +1,15 @@
 // Expression sets: arrays over the BLE and sums (paper 3), with every diagnostic's position.
+#include "parsers/anim/expression_parser.h"
+
 #include <gtest/gtest.h>
 
-#include "parsers/anim/expression_parser.h"
 #include "unit/anim/helpers.h"
 
 namespace iface::anim {
 namespace {
 
-using ::testing::ElementsAre;
 using test::errors;
+using ::testing::ElementsAre;
 
 const std::vector<std::string> kBle = {"blink_left", "blink_right", "smile_left", "smile_right"};
 
@@ -71,22 +72,22 @@ TEST(ExpressionSet, WrongWeightCount) {
 
 TEST(ExpressionSet, UnknownNamesCyclesAndDuplicates) {
   auto l = load(
-      "a = blink_lef + smile_left\n"   // 1: typo
-      "b = c\n"                        // 2: cycle b -> c -> b
-      "c = 0.5*b\n"                    // 3
-      "d [0 0 0 0]\n"                  // 4
-      "d [1 1 1 1]\n"                  // 5: duplicate
-      "smile_left = smile_right\n"     // 6: redefines a BLE name
-      "e = e + smile_left\n");         // 7: itself
-  EXPECT_THAT(test::lines(l->sink),
-              ElementsAre("5:1: error: expression 'd' is already defined",
-                          "4:1: note: the previous definition of 'd' is here",
-                          "6:1: error: 'smile_left' is a BLE expression of the rig; a named expression cannot "
-                          "redefine it",
-                          "1:5: error: unknown expression 'blink_lef' in the definition of 'a' (did you mean "
-                          "'blink_left'?)",
-                          "3:9: error: expression 'c' refers to itself through 'b'",
-                          "7:5: error: expression 'e' refers to itself through 'e'"));
+      "a = blink_lef + smile_left\n"  // 1: typo
+      "b = c\n"                       // 2: cycle b -> c -> b
+      "c = 0.5*b\n"                   // 3
+      "d [0 0 0 0]\n"                 // 4
+      "d [1 1 1 1]\n"                 // 5: duplicate
+      "smile_left = smile_right\n"    // 6: redefines a BLE name
+      "e = e + smile_left\n");        // 7: itself
+  EXPECT_THAT(
+      test::lines(l->sink),
+      ElementsAre("5:1: error: expression 'd' is already defined", "4:1: note: the previous definition of 'd' is here",
+                  "6:1: error: 'smile_left' is a BLE expression of the rig; a named expression cannot "
+                  "redefine it",
+                  "1:5: error: unknown expression 'blink_lef' in the definition of 'a' (did you mean "
+                  "'blink_left'?)",
+                  "3:9: error: expression 'c' refers to itself through 'b'",
+                  "7:5: error: expression 'e' refers to itself through 'e'"));
   EXPECT_FALSE(l->table.contains("a"));
   EXPECT_FALSE(l->table.contains("b"));
   EXPECT_TRUE(l->table.contains("d"));

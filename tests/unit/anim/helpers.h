@@ -21,8 +21,8 @@ namespace iface::anim::test {
 
 // The paper's BLE (section 3), in its order, as the sample head's rig names them.
 inline const std::vector<std::string> kPaperBle = {
-    "eyes_up",        "eyes_left",       "eyebrow_left", "eyebrow_right", "blink_left",  "blink_right",
-    "lower_lid_left", "lower_lid_right", "sneer_left",   "sneer_right",   "smile_left",  "smile_right",
+    "eyes_up",        "eyes_left",       "eyebrow_left", "eyebrow_right", "blink_left", "blink_right",
+    "lower_lid_left", "lower_lid_right", "sneer_left",   "sneer_right",   "smile_left", "smile_right",
     "mouth_ahh",      "mouth_ohh",       "head_rot_z",   "head_rot_y",    "head_rot_x"};
 
 // "LINE:COL: severity: message" per diagnostic (file name left out; "FILE: ..." without a line).
@@ -37,7 +37,9 @@ inline std::vector<std::string> lines(const DiagnosticSink& sink, bool errors_on
   }
   return out;
 }
-inline std::vector<std::string> errors(const DiagnosticSink& sink) { return lines(sink, true); }
+inline std::vector<std::string> errors(const DiagnosticSink& sink) {
+  return lines(sink, true);
+}
 
 // A library over `ble` from expression-set text and action text; test failure on any diagnostic
 // unless `expect_clean` is false.

@@ -1,8 +1,9 @@
 // Live commands: the script syntax one line at a time, `now` and `+T` relative to the runtime's
 // time, diagnostics numbered by input line.
+#include "parsers/anim/live.h"
+
 #include <gtest/gtest.h>
 
-#include "parsers/anim/live.h"
 #include "unit/anim/helpers.h"
 
 namespace iface::anim {
@@ -27,7 +28,7 @@ TEST(Live, CommandsNowRelativeAndAbsolute) {
   EXPECT_NEAR(weightOf(rt, "a"), 0.5, kTol);
   EXPECT_TRUE(in.line("at now stop Hold", sink));  // at 0.5, level 0.5
   rt.advanceTo(1.5);
-  EXPECT_NEAR(weightOf(rt, "a"), 0.25, kTol);     // 0.5 * (1 - 1 / 2)
+  EXPECT_NEAR(weightOf(rt, "a"), 0.25, kTol);  // 0.5 * (1 - 1 / 2)
   EXPECT_TRUE(in.line("at +1 start Short in g   # at 2.5", sink));
   EXPECT_TRUE(in.line("at 10 start Short in g", sink));  // absolute: 10 s after the start
   rt.advanceTo(2.4);

@@ -132,16 +132,16 @@ TEST_F(RuntimeTest, LoopRestartsUntilStopped) {
   EXPECT_NEAR(at(rt, 3.25), 0.5, kTol);  // stopped at clock 0.25, level 0.5
   EXPECT_NEAR(at(rt, 3.5), 0.25, kTol);  // 0.5 * (1 - 0.25 / 0.5)
   EXPECT_EQ(at(rt, 3.75), 0.0f);
-  EXPECT_EQ(at(rt, 4.25), 0.0f);         // no new round
+  EXPECT_EQ(at(rt, 4.25), 0.0f);  // no new round
   EXPECT_EQ(rt.activeInstances(), 0u);
 }
 
 TEST_F(RuntimeTest, AlphaRampOverTime) {
   Runtime rt = play("group g alpha 0\nat 0 start Both in g\nat 2 alpha g 1 over 2\n");
   EXPECT_NEAR(at(rt, 1.0), 1.0, kTol);
-  EXPECT_NEAR(at(rt, 3.0), 0.5, kTol);  // alpha 0.5: 0 * (1 - 0.5) + 1 * 0.5
+  EXPECT_NEAR(at(rt, 3.0), 0.5, kTol);   // alpha 0.5: 0 * (1 - 0.5) + 1 * 0.5
   EXPECT_NEAR(at(rt, 3.5), 0.25, kTol);  // alpha 0.75
-  EXPECT_EQ(at(rt, 4.0), 0.0f);         // transparent
+  EXPECT_EQ(at(rt, 4.0), 0.0f);          // transparent
   EXPECT_EQ(at(rt, 9.0), 0.0f);
 }
 

@@ -30,9 +30,8 @@ TEST(Samples, EveryFileLoadsCleanly) {
                         "rest", "joy", "anger", "sadness", "fear", "surprise", "disgust", "blink"})
     EXPECT_TRUE(anim->expressions.contains(e)) << e;
   // The paper's example array (figure 3), as printed.
-  EXPECT_EQ(*anim->expressions.weights("figure3"),
-            (std::vector<double>{0.2, -0.3, 3.8, 4.1, -0.3, 0.4, -0.4, -0.7, 0.1, 0.6, 0.6, 0.2, -0.4, 0.6, -0.2, 0.1,
-                                 0.1}));
+  EXPECT_EQ(*anim->expressions.weights("figure3"), (std::vector<double>{0.2, -0.3, 3.8, 4.1, -0.3, 0.4, -0.4, -0.7, 0.1,
+                                                                        0.6, 0.6, 0.2, -0.4, 0.6, -0.2, 0.1, 0.1}));
   ASSERT_TRUE(anim->script);
   ASSERT_EQ(anim->script->groups.size(), 5u);
   EXPECT_EQ(anim->script->groups[0].name, "nonintentional");

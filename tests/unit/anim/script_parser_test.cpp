@@ -1,17 +1,18 @@
 // Scene scripts (paper 5): the grammar, includes, and every diagnostic's exact position.
+#include "parsers/anim/script_parser.h"
+
 #include <gtest/gtest.h>
 
 #include <map>
 
 #include "iface/anim/script.h"
-#include "parsers/anim/script_parser.h"
 #include "unit/anim/helpers.h"
 
 namespace iface::anim {
 namespace {
 
-using ::testing::ElementsAre;
 using test::errors;
+using ::testing::ElementsAre;
 
 const std::vector<std::string> kBle = {"a", "b"};
 constexpr const char* kActions =
@@ -109,9 +110,9 @@ TEST_F(ScriptTest, ValueChecks) {
               ElementsAre("2:12: error: 'loop' needs an action of finite, non-zero length; 'Hold' lasts inf s"));
   EXPECT_THAT(errorsOf("group g alpha 0\nat 1 order g g\n"),
               ElementsAre("2:14: error: group 'g' is listed twice in 'order'"));
-  EXPECT_THAT(test::lines((compile("group g alpha 0\ngroup g alpha 0\n"), sink_)),
-              ElementsAre("2:7: error: group 'g' is already declared",
-                          "1:7: note: the previous declaration of 'g' is here"));
+  EXPECT_THAT(
+      test::lines((compile("group g alpha 0\ngroup g alpha 0\n"), sink_)),
+      ElementsAre("2:7: error: group 'g' is already declared", "1:7: note: the previous declaration of 'g' is here"));
 }
 
 TEST_F(ScriptTest, SyntaxErrorsOnePerBrokenLine) {
@@ -119,8 +120,10 @@ TEST_F(ScriptTest, SyntaxErrorsOnePerBrokenLine) {
               ElementsAre("1:4: error: 'now' is only valid in live commands; a script's times count from its start"));
   EXPECT_THAT(errorsOf("group g alpha 0\nat 1 start Short g\n"),
               ElementsAre("2:18: error: expected 'in' after the action name (start ACTION in GROUP), found 'g'"));
-  EXPECT_THAT(errorsOf("at -1 stop Short\n"), ElementsAre("1:4: error: a command's time must not be negative, found -1"));
-  EXPECT_THAT(errorsOf("seed 1.5\n"), ElementsAre("1:6: error: expected an unsigned integer after 'seed', found '1.5'"));
+  EXPECT_THAT(errorsOf("at -1 stop Short\n"),
+              ElementsAre("1:4: error: a command's time must not be negative, found -1"));
+  EXPECT_THAT(errorsOf("seed 1.5\n"),
+              ElementsAre("1:6: error: expected an unsigned integer after 'seed', found '1.5'"));
   EXPECT_THAT(errorsOf("at 1 jump Short\n"),
               ElementsAre("1:6: error: unknown command 'jump': expected start, stop, alpha, order, speed or include"));
   // Several errors in one file, each line on its own.
@@ -147,7 +150,7 @@ TEST_F(ScriptTest, IncludeShiftsTimesAndMergesGroups) {
   EXPECT_EQ(s->commands[1].time, 12.0);  // 10 + (1 + 1)
   EXPECT_EQ(s->commands[2].time, 1.0);   // include at 0
   EXPECT_EQ(s->commands[3].time, 2.0);
-  EXPECT_FALSE(s->seed.has_value());     // an included file's seed is ignored
+  EXPECT_FALSE(s->seed.has_value());  // an included file's seed is ignored
   EXPECT_EQ(s->commands[0].loc.file, internFileName("blink.script"));
 }
 
@@ -167,7 +170,8 @@ TEST_F(ScriptTest, NaturalDuration) {
   // Short (length 2) started at 1 -> 3; an alpha ramp at 2 over 4 -> 6; Hold (infinite) stopped at
   // 5 fades out for 2 s -> 7.
   files_.clear();
-  auto s = compile("group g alpha 0\nat 1 start Short in g\nat 2 alpha g 1 over 4\nat 0 start Hold in g\nat 5 stop Hold\n");
+  auto s =
+      compile("group g alpha 0\nat 1 start Short in g\nat 2 alpha g 1 over 4\nat 0 start Hold in g\nat 5 stop Hold\n");
   ASSERT_TRUE(s);
   EXPECT_EQ(naturalDuration(*s, *lib_), 7.0);
   auto fast = compile("group g alpha 0\nat 1 start Short in g speed 4\n");

@@ -1,14 +1,15 @@
 // Timelines: frame counts, the CSV and JSON forms, by hand.
+#include "iface/anim/timeline.h"
+
 #include <gtest/gtest.h>
 
-#include "iface/anim/timeline.h"
 #include "unit/anim/helpers.h"
 
 namespace iface::anim {
 namespace {
 
 TEST(Timeline, FrameCount) {
-  EXPECT_EQ(frameCount(30, 1), 31u);   // 0, 1/30, ..., 30/30
+  EXPECT_EQ(frameCount(30, 1), 31u);  // 0, 1/30, ..., 30/30
   EXPECT_EQ(frameCount(24, 0.5), 13u);
   EXPECT_EQ(frameCount(30, 0.1), 4u);  // 0.1 * 30 = 3.0000000000000004: 0, 1/30, 2/30, 3/30
   EXPECT_EQ(frameCount(10, 0), 1u);
@@ -19,8 +20,8 @@ class TimelineTest : public ::testing::Test {
  protected:
   void SetUp() override {
     // a fades in over 1 s; b is 0.25 from 0.5 s.
-    lib_ = test::makeLibrary({"a", "b"}, "",
-                             "Action Ramp 0 inf 0\na 0 1 inf 0 constant 1\nb 0.5 0 inf 0 constant 0.25\n");
+    lib_ =
+        test::makeLibrary({"a", "b"}, "", "Action Ramp 0 inf 0\na 0 1 inf 0 constant 1\nb 0.5 0 inf 0 constant 0.25\n");
     DiagnosticSink sink;
     auto s = loadScript("group g alpha 0\nat 0 start Ramp in g\n", "t.script", *lib_, sink);
     ASSERT_TRUE(s) << sink.formatAll();
