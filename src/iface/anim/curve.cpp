@@ -209,7 +209,7 @@ double Curve::impulseCenter(std::int64_t slot, double interval_s, double jitter_
 }
 
 double Curve::evaluate(double t, std::uint64_t seed) const {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;  // Unit: radians per period.
   switch (kind_) {
     case CurveKind::kConstant:
       return p_[0];

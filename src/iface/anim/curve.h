@@ -25,7 +25,7 @@
 namespace iface::anim {
 
 enum class CurveKind : std::uint8_t { kConstant, kLinear, kSpline, kSine, kCosine, kImpulse, kNoise };
-inline constexpr std::size_t kCurveKindCount = 7;
+inline constexpr std::size_t kCurveKindCount = 7;  // Unit: curve kinds.
 
 // The action-language name of a kind ("constant", "spline", ...).
 std::string_view curveName(CurveKind kind);
@@ -39,7 +39,7 @@ std::string_view curveSignature(CurveKind kind);
 // A problem with a curve's parameters: the index of the parameter at fault, or kWholeCurve when
 // the count is wrong.
 struct CurveParamError {
-  static constexpr std::size_t kWholeCurve = static_cast<std::size_t>(-1);
+  static constexpr std::size_t kWholeCurve = static_cast<std::size_t>(-1);  // not a parameter index
   std::size_t param = kWholeCurve;
   std::string message;
 };

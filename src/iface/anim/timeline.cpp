@@ -7,8 +7,12 @@
 
 namespace iface::anim {
 
+// Slack for a duration that is a whole number of frames up to rounding (0.1 s * 30 fps is
+// 3.0000000000000004). Unit: frames.
+constexpr double kFrameSlack = 1e-9;
+
 std::size_t frameCount(double fps, double duration) {
-  return static_cast<std::size_t>(std::floor(duration * fps + 1e-9)) + 1;
+  return static_cast<std::size_t>(std::floor(duration * fps + kFrameSlack)) + 1;
 }
 
 WeightTimeline renderTimeline(std::shared_ptr<const ActionLibrary> library, const Script& script, double fps,

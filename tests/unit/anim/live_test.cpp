@@ -66,5 +66,24 @@ TEST(Live, ErrorsAreNumberedByLineAndScheduleNothing) {
   EXPECT_EQ(rt.groupAlpha(0), 0.0);
 }
 
+TEST(Live, IncludeRunsABlockRelativeToNow) {
+  auto lib = test::makeLibrary(kBle, "", kActions);
+  Runtime rt(lib);
+  IncludeReader reader = [](const std::string& path, const std::string&) -> Result<IncludedFile> {
+    if (path != "blocks/greet.script") return Result<IncludedFile>::failure("no such file");
+    return IncludedFile{path, "group g alpha 0\nat 1 start Short in g\n"};
+  };
+  LiveInput in(rt, "<stdin>", reader);
+  DiagnosticSink sink;
+  rt.advanceTo(5.0);
+  EXPECT_TRUE(in.line("at now include \"blocks/greet.script\"", sink)) << sink.formatAll();
+  rt.advanceTo(5.9);
+  EXPECT_EQ(weightOf(rt, "b"), 0.0f);
+  rt.advanceTo(6.0);  // now (5) + 1
+  EXPECT_NEAR(weightOf(rt, "b"), 1.0, kTol);
+  EXPECT_FALSE(in.line("include nothere", sink));
+  EXPECT_THAT(test::errors(sink), ::testing::ElementsAre("2:9: error: cannot include 'nothere': no such file"));
+}
+
 }  // namespace
 }  // namespace iface::anim

@@ -222,6 +222,58 @@ TEST_F(RuntimeTest, ImmediateApiAndCommandsInThePast) {
   EXPECT_EQ(at(rt, 11.5), 0.0f);
 }
 
+TEST_F(RuntimeTest, SpeedZeroPausesTheClock) {
+  Runtime rt = play("group g alpha 0\nat 0 start Hold in g\nat 0.5 speed Hold 0\nat 10 speed Hold 1\n");
+  EXPECT_NEAR(at(rt, 0.5), 0.5, kTol);
+  EXPECT_NEAR(at(rt, 9.0), 0.5, kTol);     // frozen at clock 0.5
+  EXPECT_NEAR(at(rt, 10.25), 0.75, kTol);  // running again: clock 0.75
+}
+
+TEST(RuntimeStop, ZeroFadeOutEndsAtOnce) {
+  auto lib = test::makeLibrary({"a"}, "", "Action Cut 0 inf 0\na 0 0 inf 0 constant 1\n");
+  Runtime rt(lib);
+  auto g = rt.declareGroup("g", 0.0);
+  rt.start(0, g);
+  rt.advanceTo(1.0);
+  EXPECT_NEAR(weightOf(rt, "a"), 1.0, kTol);
+  rt.stop(0);
+  rt.advanceTo(1.0);
+  EXPECT_EQ(weightOf(rt, "a"), 0.0f);
+  EXPECT_EQ(rt.activeInstances(), 0u);
+}
+
+TEST(RuntimeSeeds, EachRandomEntryHasItsOwnSeed) {
+  // Two identical noise entries in one action, and the same action under two seeds.
+  auto lib = test::makeLibrary({"a", "b"}, "", "Action N 0 inf 0\na 0 0 inf 0 noise 1 1\nb 0 0 inf 0 noise 1 1\n");
+  RuntimeOptions o1, o2;
+  o1.seed = 1;
+  o2.seed = 2;
+  Runtime r1(lib, o1), r1b(lib, o1), r2(lib, o2);
+  for (Runtime* r : {&r1, &r1b, &r2}) r->start(0, r->declareGroup("g", 0.0));
+  int a_ne_b = 0, seed_differs = 0;
+  for (int k = 1; k <= 40; ++k) {
+    double t = k * 0.37;
+    r1.advanceTo(t);
+    r1b.advanceTo(t);
+    r2.advanceTo(t);
+    EXPECT_EQ(r1.weights()[0], r1b.weights()[0]);
+    EXPECT_EQ(r1.weights()[1], r1b.weights()[1]);
+    a_ne_b += r1.weights()[0] != r1.weights()[1];
+    seed_differs += r1.weights()[0] != r2.weights()[0];
+  }
+  EXPECT_GT(a_ne_b, 35);
+  EXPECT_GT(seed_differs, 35);
+}
+
+TEST(ActionLibraryBle, ATableOfAnotherRigIsRejected) {
+  ExpressionTable t1({"a", "b"}), t2({"a", "c"});
+  ActionLibrary lib(t1);
+  DiagnosticSink sink;
+  EXPECT_FALSE(lib.add({}, t2, sink));
+  EXPECT_THAT(test::errors(sink), ::testing::ElementsAre("error: the expression table's BLE differs from the action "
+                                                         "library's"));
+}
+
 TEST_F(RuntimeTest, LevelsAreInspectable) {
   Runtime rt = play("group g alpha 0\nat 0 start Hold in g\n");
   rt.advanceTo(0.25);
