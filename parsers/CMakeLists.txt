@@ -1,2 +1,3 @@
 add_subdirectory(vrml97)
 add_subdirectory(anim)
+add_subdirectory(tri)

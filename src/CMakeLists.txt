@@ -1,4 +1,6 @@
 add_subdirectory(iface/base)
 add_subdirectory(iface/scene)
 add_subdirectory(iface/geom)
+add_subdirectory(iface/rig)
 add_subdirectory(iface/anim)
+add_subdirectory(iface/render)

@@ -1,7 +1,9 @@
 # The verbs live in a library so the CLI tests can call them in-process as well.
 iface_add_library(iface_cli_verbs
   SOURCES args.cpp common.cpp cmd_check.cpp cmd_fmt.cpp cmd_info.cpp
-  DEPS iface_vrml97 iface_vrml_writer)
+    cmd_extract.cpp cmd_rig.cpp cmd_pose.cpp cmd_import_tri.cpp
+    cmd_render.cpp cmd_sheet.cpp
+  DEPS iface_vrml97 iface_vrml_writer iface_rig iface_tri iface_render)
 
 add_executable(iface main.cpp)
 target_link_libraries(iface PRIVATE iface_cli_verbs iface_warnings)

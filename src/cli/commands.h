@@ -5,4 +5,10 @@ namespace iface::cli {
 int runCheck(int argc, char** argv);
 int runFmt(int argc, char** argv);
 int runInfo(int argc, char** argv);
+int runExtract(int argc, char** argv);
+int runRig(int argc, char** argv);
+int runPose(int argc, char** argv);
+int runImportTri(int argc, char** argv);
+int runRender(int argc, char** argv);
+int runSheet(int argc, char** argv);
 }  // namespace iface::cli

@@ -1,5 +1,7 @@
 #include "cli/common.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 
 #include "iface/base/file_io.h"
@@ -49,6 +51,28 @@ bool writeOutput(const std::string& path, const std::string& text, const std::st
     return false;
   }
   return true;
+}
+
+Progress::Progress(std::string verb, std::string what, std::size_t total)
+    : verb_(std::move(verb)), what_(std::move(what)), total_(total), tty_(isatty(2) != 0) {}
+
+Progress::~Progress() {
+  if (shown_) std::fprintf(stderr, "\n");
+}
+
+void Progress::step(std::size_t done, const std::string& detail) {
+  if (!tty_) return;
+  shown_ = true;
+  std::fprintf(stderr, "\r\033[Kiface %s: %s %zu/%zu %s", verb_.c_str(), what_.c_str(), done, total_, detail.c_str());
+  std::fflush(stderr);
+}
+
+std::unique_ptr<Scene> loadScene(const std::string& path, const ParseOptions& po) {
+  DiagnosticSink sink;
+  auto scene = parseVrmlFile(path, po, sink);
+  printDiagnostics(sink);
+  if (sink.hasErrors()) return nullptr;
+  return scene;
 }
 
 }  // namespace iface::cli

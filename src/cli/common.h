@@ -22,4 +22,31 @@ void printDiagnostics(const DiagnosticSink& sink, bool quiet_warnings = false);
 // Writes text to a file, or to stdout for "" or "-". Returns false after printing an error.
 bool writeOutput(const std::string& path, const std::string& text, const std::string& verb);
 
+// Progress on a terminal: "\riface VERB: WHAT i/n" on stderr, only when stderr is a terminal.
+class Progress {
+ public:
+  Progress(std::string verb, std::string what, std::size_t total);
+  ~Progress();
+  void step(std::size_t done, const std::string& detail = "");
+
+ private:
+  std::string verb_, what_;
+  std::size_t total_;
+  bool tty_;
+  bool shown_ = false;
+};
+
+}  // namespace iface::cli
+namespace iface {
+class FaceRig;
+}
+namespace iface::cli {
+// Weights from --weights "w1 w2 ..." or --set NAME=W (repeatable) for a rig; false after a usage
+// message (defined in cmd_pose.cpp).
+bool weightsFromArgs(const Args& args, const FaceRig& rig, std::vector<float>& w);
+
+// Reads and parses a VRML file with the common options, printing its diagnostics. Returns nullptr
+// (after printing) when it has errors.
+std::unique_ptr<Scene> loadScene(const std::string& path, const ParseOptions& po);
+
 }  // namespace iface::cli

@@ -18,6 +18,12 @@ const Verb kVerbs[] = {
     {"check", iface::cli::runCheck, "validate VRML97 files (errors as FILE:LINE:COL)"},
     {"fmt", iface::cli::runFmt, "write the canonical VRML97 text of a file"},
     {"info", iface::cli::runInfo, "count nodes, DEF/USE, PROTOs, ROUTEs, points and faces"},
+    {"extract", iface::cli::runExtract, "build a face rig from a canonical face and expression faces"},
+    {"rig", iface::cli::runRig, "describe a rig (rig info RIG --json)"},
+    {"pose", iface::cli::runPose, "write the face in one pose (weights per expression)"},
+    {"import-tri", iface::cli::runImportTri, "FaceGen TRI head to a canonical face and one file per morph"},
+    {"render", iface::cli::runRender, "draw a preview PNG of a VRML file or a posed rig"},
+    {"sheet", iface::cli::runSheet, "a contact sheet PNG: the canonical face and every expression"},
 };
 
 void printUsage(std::FILE* f) {

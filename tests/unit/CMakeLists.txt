@@ -25,3 +25,7 @@ iface_add_gtest(geom_test
   SOURCES geom/geom_test.cpp
   DEPS iface_geom iface_vrml97 LABELS rig)
 add_subdirectory(anim)
+
+iface_add_gtest(rig_test
+  SOURCES rig/rig_test.cpp
+  DEPS iface_rig LABELS rig)

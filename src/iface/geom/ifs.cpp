@@ -310,6 +310,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
         if (!tcs.empty()) m.texcoords.push_back(key.tc >= 0 ? tcs[static_cast<std::size_t>(key.tc)] : std::array<float, 2>{0, 0});
       }
       vid[k] = it->second;
+      m.corner_vertex.push_back(it->second);
     }
     std::vector<Vec3> pts(face.size());
     for (std::size_t k = 0; k < face.size(); ++k) pts[k] = points[static_cast<std::size_t>(face[k])];

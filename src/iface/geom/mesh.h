@@ -23,6 +23,9 @@ struct TriMesh {
   std::vector<std::array<float, 2>> texcoords;  // (s, t) per vertex in VRML's convention, or empty
   std::vector<std::uint32_t> indices;       // triangles, counter-clockwise seen from the front
   std::vector<std::uint32_t> source_coord;  // per vertex: index into the Coordinate's points (or ~0u)
+  // IndexedFaceSet only: per polygon corner (faces of splitFaces(coordIndex), in order), the
+  // vertex it became. Lets posed normals be gathered onto the same vertices.
+  std::vector<std::uint32_t> corner_vertex;
   bool solid = true;                        // back faces may be culled (clause 6.23 solid)
   bool explicit_texcoords = false;          // texcoords came from a TextureCoordinate node
   std::size_t triangleCount() const { return indices.size() / 3; }

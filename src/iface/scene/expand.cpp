@@ -1,5 +1,6 @@
 #include "iface/scene/expand.h"
 
+#include <algorithm>
 #include <deque>
 #include <unordered_map>
 
@@ -87,6 +88,15 @@ class Expander {
 
   void addRoute(const Route* r, NodeMap* memo) { routes_.push_back({r, memo}); }
 
+  // EXTERNPROTO declarations whose instances stay unexpanded come first, so the view still
+  // declares every type it uses (the declarations belong to the source scene).
+  void emitExterns(Scope& root) {
+    std::vector<Statement> decls;
+    for (const ProtoDecl* p : kept_externs_)
+      decls.push_back({Statement::Kind::kProto, nullptr, const_cast<ProtoDecl*>(p), nullptr});
+    root.statements.insert(root.statements.begin(), decls.begin(), decls.end());
+  }
+
   // The non-first nodes of PROTO bodies, kept under a Switch that shows none of its choices.
   void emitHidden(Scope& root) {
     if (hidden_.empty()) return;
@@ -142,6 +152,8 @@ class Expander {
       // urn:web3d:vrml97:node:X names a built-in node: the instance is that node.
       if (const NodeType* bt = builtinNodeType(urnNodeName(decl->resolved_url))) return asBuiltin(src, bt, ctx);
       sink_.warning(src->loc, "instance of EXTERNPROTO " + decl->name + " is not expanded (it is not resolved)");
+      if (std::find(kept_externs_.begin(), kept_externs_.end(), decl) == kept_externs_.end())
+        kept_externs_.push_back(decl);
       return asBuiltin(src, src->type, ctx);
     }
     if (ctx.depth >= o_.max_depth) {
@@ -253,6 +265,7 @@ class Expander {
   std::deque<Env> envs_;
   std::vector<std::pair<const Route*, NodeMap*>> routes_;
   std::vector<Node*> hidden_;
+  std::vector<const ProtoDecl*> kept_externs_;
   std::unordered_map<KeyName, std::pair<Node*, std::string>, KeyNameHash> bindings_;
   std::unordered_map<KeyName, KeyName, KeyNameHash> aliases_;  // inner instance -> outer instance interface
   std::unordered_map<const Node*, std::uint64_t> key_of_instance_;
@@ -276,6 +289,7 @@ std::unique_ptr<Scene> expandPrototypes(const Scene& scene, DiagnosticSink& sink
   }
   ex.emitHidden(out->root);
   ex.emitRoutes(out->root);
+  ex.emitExterns(out->root);
   return out;
 }
 

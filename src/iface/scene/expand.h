@@ -22,7 +22,8 @@ struct ExpandOptions {
 // Builds the expanded scene. The result holds no PROTO declarations; its ROUTEs are re-targeted
 // through IS event bindings (a ROUTE to an instance's eventIn reaches the body node bound to it).
 // Instances of EXTERNPROTOs that were not resolved stay as they are, with a warning at their
-// position. Nodes DEF'd inside PROTO bodies keep their names (names may then repeat).
+// position, and their EXTERNPROTO declarations are kept (they belong to the source scene, which
+// must outlive the view). Nodes DEF'd inside PROTO bodies keep their names (names may then repeat).
 std::unique_ptr<Scene> expandPrototypes(const Scene& scene, DiagnosticSink& sink, const ExpandOptions& opts = {});
 
 }  // namespace iface

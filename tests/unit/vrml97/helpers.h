@@ -40,9 +40,9 @@ struct Parsed {
   }
 };
 
-inline Parsed parse(const std::string& text, ParseOptions opts = {}) {
+inline Parsed parse(const std::string& text, ParseOptions opts = {}, const std::string& name = "test.wrl") {
   Parsed p;
-  p.scene = parseVrml(text, "test.wrl", opts, p.sink);
+  p.scene = parseVrml(text, name, opts, p.sink);
   return p;
 }
 

@@ -1,0 +1,3 @@
+iface_add_library(iface_tri
+  SOURCES tri.cpp
+  DEPS iface_base)

@@ -1,0 +1,175 @@
+// iface import-tri FILE.tri -o DIR: a FaceGen head as a canonical VRML97 face plus one expression
+// face per morph (difference and stat morphs), ready for `iface extract --dir DIR`.
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "exporters/vrml/writer.h"
+#include "iface/base/file_io.h"
+#include "parsers/tri/tri.h"
+
+namespace iface::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A file and expression name from a morph name: runs of other characters become one '_'
+// ("Expression: Anger" -> Expression_Anger), so names work in action files.
+std::string safeName(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (std::isalnum(static_cast<unsigned char>(c))) out += c;
+    else if (!out.empty() && out.back() != '_') out += '_';
+  }
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  if (out.empty() || std::isdigit(static_cast<unsigned char>(out[0]))) out = "m_" + out;
+  return out;
+}
+
+// The head as one textured IndexedFaceSet (quads and triangles, with texture indices) inside a
+// DEF'd Transform.
+std::unique_ptr<Scene> headScene(const TriHead& h, const std::vector<Vec3>& points, const std::string& texture,
+                                 const std::string& source) {
+  auto s = std::make_unique<Scene>();
+  s->header_rest = "imported from " + source;
+  auto node = [&](const char* type) { return s->newNode(builtinNodeType(type)); };
+  Node* coord = node("Coordinate");
+  coord->def_name = "HeadCoord";
+  std::vector<float> pts;
+  pts.reserve(points.size() * 3);
+  for (const Vec3& p : points) pts.insert(pts.end(), {p.x, p.y, p.z});
+  coord->set("point", FieldValue::ofFloats(FieldType::MFVec3f, std::move(pts)));
+  Node* ifs = node("IndexedFaceSet");
+  ifs->def_name = "HeadMesh";
+  ifs->set("coord", FieldValue::ofNodes(FieldType::SFNode, {coord}));
+  std::vector<std::int32_t> ci, ti;
+  for (std::size_t i = 0; i < h.triangles.size(); ++i) {
+    for (std::int32_t v : h.triangles[i]) ci.push_back(v);
+    ci.push_back(-1);
+    if (!h.uvs.empty()) {
+      for (std::int32_t v : h.triangle_uvs[i]) ti.push_back(v);
+      ti.push_back(-1);
+    }
+  }
+  for (std::size_t i = 0; i < h.quads.size(); ++i) {
+    for (std::int32_t v : h.quads[i]) ci.push_back(v);
+    ci.push_back(-1);
+    if (!h.uvs.empty()) {
+      for (std::int32_t v : h.quad_uvs[i]) ti.push_back(v);
+      ti.push_back(-1);
+    }
+  }
+  ifs->set("coordIndex", FieldValue::ofInts(FieldType::MFInt32, std::move(ci)));
+  if (!h.uvs.empty()) {
+    Node* tc = node("TextureCoordinate");
+    std::vector<float> st;
+    for (const auto& uv : h.uvs) st.insert(st.end(), {uv[0], uv[1]});
+    tc->set("point", FieldValue::ofFloats(FieldType::MFVec2f, std::move(st)));
+    ifs->set("texCoord", FieldValue::ofNodes(FieldType::SFNode, {tc}));
+    ifs->set("texCoordIndex", FieldValue::ofInts(FieldType::MFInt32, std::move(ti)));
+  }
+  ifs->set("creaseAngle", FieldValue::ofFloats(FieldType::SFFloat, {1.2f}));
+  Node* mat = node("Material");
+  mat->def_name = "Skin";
+  mat->set("diffuseColor", FieldValue::ofFloats(FieldType::SFColor, {1, 1, 1}));
+  mat->set("specularColor", FieldValue::ofFloats(FieldType::SFColor, {0.1f, 0.1f, 0.1f}));
+  Node* app = node("Appearance");
+  app->set("material", FieldValue::ofNodes(FieldType::SFNode, {mat}));
+  if (!texture.empty()) {
+    Node* img = node("ImageTexture");
+    img->set("url", FieldValue::ofStrings(FieldType::MFString, {texture}));
+    app->set("texture", FieldValue::ofNodes(FieldType::SFNode, {img}));
+  }
+  Node* shape = node("Shape");
+  shape->def_name = "HeadShape";
+  shape->set("appearance", FieldValue::ofNodes(FieldType::SFNode, {app}));
+  shape->set("geometry", FieldValue::ofNodes(FieldType::SFNode, {ifs}));
+  Node* head = node("Transform");
+  head->def_name = "Head";
+  head->set("children", FieldValue::ofNodes(FieldType::MFNode, {shape}));
+  s->root.statements.push_back({Statement::Kind::kNode, head, nullptr, nullptr});
+  return s;
+}
+
+}  // namespace
+
+int runImportTri(int argc, char** argv) {
+  Args args("import-tri", "FILE.tri -o DIR [--texture IMAGE]",
+            "Reads a FaceGen TRI head (docs/facegen-tri.md) and writes DIR/canonical.wrl (one textured\n"
+            "IndexedFaceSet) and one expression face per morph, DIR/NAME.wrl, with DIR/order.txt listing\n"
+            "the morphs in the file's order (difference morphs, then stat morphs). Then\n"
+            "'iface extract --dir DIR -o head.rig' makes the rig.",
+            {{"--output", "-o", true, false, "DIR", "the directory to write (created)"},
+             {"--texture", "", true, false, "IMAGE", "the texture url (default: FILE.jpg/.png beside the TRI file, when "
+                                                     "present)"}});
+  if (!args.parse(argc, argv)) return kExitUsage;
+  if (args.helpRequested()) return kExitOk;
+  if (args.positionals().size() != 1) return args.usageError("expected one FILE.tri");
+  if (!args.has("--output")) return args.usageError("-o DIR is required");
+  const std::string in = args.positionals()[0];
+  fs::path dir = args.get("--output");
+  Result<std::string> bytes = readFile(in);
+  if (!bytes.ok()) {
+    std::fprintf(stderr, "%s: error: cannot read file: %s\n", in.c_str(), bytes.error().c_str());
+    return kExitError;
+  }
+  DiagnosticSink sink;
+  auto head = parseTri(*bytes, in, sink);
+  printDiagnostics(sink);
+  if (!head) return kExitError;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "iface import-tri: error: cannot create %s: %s\n", dir.string().c_str(), ec.message().c_str());
+    return kExitError;
+  }
+  std::string texture = args.get("--texture");
+  if (texture.empty()) {
+    for (const char* ext : {".jpg", ".png", ".jpeg"}) {
+      fs::path img = fs::path(in).replace_extension(ext);
+      if (fs::exists(img, ec)) {
+        fs::path abs = fs::weakly_canonical(img, ec);
+        fs::path rel = abs.lexically_relative(fs::weakly_canonical(dir, ec));
+        texture = rel.empty() ? abs.string() : rel.string();
+        break;
+      }
+    }
+  }
+  std::string source = fs::path(in).filename().string();
+  auto write = [&](const fs::path& p, const Scene& s) {
+    std::string err = writeFile(p.string(), writeVrml(s));
+    if (!err.empty()) std::fprintf(stderr, "iface import-tri: error: %s\n", err.c_str());
+    return err.empty();
+  };
+  if (!write(dir / "canonical.wrl", *headScene(*head, head->vertices, texture, source))) return kExitError;
+  std::string order;
+  std::set<std::string> used;
+  Progress progress("import-tri", "morphs", head->morphs.size());
+  for (std::size_t m = 0; m < head->morphs.size(); ++m) {
+    const TriMorph& morph = head->morphs[m];
+    progress.step(m + 1, morph.name);
+    // Morph names can repeat after cleaning ("Baring Teeth" and "Baring Teeth "): number them.
+    std::string base = safeName(morph.name), name = base;
+    for (int n = 2; used.count(name) || name == "canonical"; ++n) name = base + "_" + std::to_string(n);
+    used.insert(name);
+    std::vector<Vec3> pts = head->vertices;
+    for (std::size_t k = 0; k < morph.indices.size(); ++k) pts[morph.indices[k]] = morph.positions[k];
+    if (!write(dir / (name + ".wrl"), *headScene(*head, pts, texture, source + " morph " + morph.name))) return kExitError;
+    order += name + "\n";
+  }
+  std::string err = writeFile((dir / "order.txt").string(), order);
+  if (!err.empty()) {
+    std::fprintf(stderr, "iface import-tri: error: %s\n", err.c_str());
+    return kExitError;
+  }
+  std::fprintf(stderr, "iface import-tri: %zu vertices, %zu triangles, %zu quads, %zu morphs (%zu difference, %zu stat) -> %s\n",
+               head->vertices.size(), head->triangles.size(), head->quads.size(), head->morphs.size(),
+               head->difference_morphs, head->morphs.size() - head->difference_morphs, dir.string().c_str());
+  return kExitOk;
+}
+
+}  // namespace iface::cli

@@ -1,0 +1,328 @@
+// Extraction (paper section 3): the differences between the canonical face and each expression
+// face — moved vertices (indices and offsets), rigid changes of Transforms, other numeric fields.
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "exporters/vrml/writer.h"
+#include "iface/rig/keys.h"
+#include "iface/rig/rig.h"
+#include "iface/scene/expand.h"
+#include "parsers/vrml97/parser.h"
+
+namespace iface {
+
+namespace {
+
+std::string where(const SourceLoc& l) {
+  return fileName(l.file) + ":" + std::to_string(l.line) + ":" + std::to_string(l.col);
+}
+
+std::vector<Vec3> vec3s(const FieldValue& v) {
+  std::vector<Vec3> out;
+  const auto& f = v.floats();
+  out.reserve(f.size() / 3);
+  for (std::size_t i = 0; i + 2 < f.size(); i += 3) out.push_back({f[i], f[i + 1], f[i + 2]});
+  return out;
+}
+
+float diagonalOf(const std::vector<Vec3>& pts) {
+  if (pts.empty()) return 0;
+  Vec3 lo = pts[0], hi = pts[0];
+  for (const Vec3& p : pts)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  return length(hi - lo);
+}
+
+Vec3 v3(const FieldValue& v) { return {v.floats()[0], v.floats()[1], v.floats()[2]}; }
+Quat q4(const FieldValue& v) {
+  const auto& f = v.floats();
+  return Quat::fromAxisAngle(f[0], f[1], f[2], f[3]);
+}
+
+bool isIndexField(const std::string& name) {
+  return name.size() > 5 && name.compare(name.size() - 5, 5, "Index") == 0;
+}
+
+}  // namespace
+
+class RigBuilder {
+ public:
+  RigBuilder(const ExtractOptions& o, DiagnosticSink& s) : opts_(o), sink_(s) {}
+
+  std::unique_ptr<FaceRig> run(const Scene& canonical_in, const std::vector<std::string>& names,
+                               const std::vector<const Scene*>& exprs_in) {
+    if (names.size() != exprs_in.size()) {
+      sink_.error({}, "extract: " + std::to_string(names.size()) + " names for " + std::to_string(exprs_in.size()) +
+                          " expression files");
+      return nullptr;
+    }
+    for (std::size_t i = 0; i < names.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (names[i] == names[j]) {
+          sink_.error({exprs_in[i]->file, 0, 0}, "expression name '" + names[i] + "' is used twice");
+          return nullptr;
+        }
+    // Work on the expanded views: PROTO instances become their bodies in every file alike.
+    std::unique_ptr<Scene> canonical = expandPrototypes(canonical_in, sink_);
+    std::vector<std::unique_ptr<Scene>> exprs;
+    for (const Scene* e : exprs_in) exprs.push_back(expandPrototypes(*e, sink_));
+    if (sink_.hasErrors()) return nullptr;
+
+    rig_ = std::make_unique<FaceRig>();
+    rig_->tolerance_ = opts_.tolerance;
+    rig_->names_ = names;
+    canon_keys_ = computeNodeKeys(*canonical);
+    collectMeshesAndTransforms();
+    std::size_t errors_before = sink_.errorCount();
+    for (std::size_t i = 0; i < exprs.size(); ++i) {
+      Expression ex;
+      ex.name = names[i];
+      compareScenes(*canonical, *exprs[i], ex);
+      rig_->expressions_.push_back(std::move(ex));
+    }
+    if (sink_.errorCount() != errors_before) return nullptr;
+
+    // The rig keeps the canonical face as canonical VRML text, and reads it back so that its
+    // scene is exactly what a later load() gives.
+    rig_->canonical_text_ = writeVrml(*canonical);
+    DiagnosticSink reread;
+    ParseOptions po;
+    po.resolve_externprotos = false;
+    rig_->canonical_ = parseVrml(rig_->canonical_text_, fileName(canonical_in.file), po, reread);
+    if (reread.hasErrors()) {
+      sink_.error({canonical_in.file, 0, 0}, "the expanded canonical face does not read back as VRML97: " +
+                                                 formatDiagnostic(reread.diagnostics().front()));
+      return nullptr;
+    }
+    return std::move(rig_);
+  }
+
+ private:
+  void collectMeshesAndTransforms() {
+    for (const auto& [key, n] : canon_keys_.ordered) {
+      if (!n->type->builtin) continue;
+      const std::string& t = n->type->name;
+      if (t == "Coordinate" || t == "Normal") {
+        RigMesh m;
+        m.key = key;
+        m.is_normal = t == "Normal";
+        m.points = vec3s(n->value(m.is_normal ? "vector" : "point"));
+        // Normals are unit vectors: their tolerance is relative to 1.
+        m.diagonal = m.is_normal ? 1.0f : diagonalOf(m.points);
+        mesh_index_[n] = static_cast<std::uint32_t>(rig_->meshes_.size());
+        rig_->meshes_.push_back(std::move(m));
+      } else if (t == "Transform") {
+        RigTransform x;
+        x.key = key;
+        x.translation = v3(n->value("translation"));
+        x.rotation = q4(n->value("rotation"));
+        x.scale = v3(n->value("scale"));
+        x.scale_orientation = q4(n->value("scaleOrientation"));
+        x.center = v3(n->value("center"));
+        transform_index_[n] = static_cast<std::uint32_t>(rig_->transforms_.size());
+        rig_->transforms_.push_back(x);
+        for (const Vec3& p : {x.translation, x.center}) scene_extent_ = std::max(scene_extent_, length(p));
+      }
+    }
+    for (const RigMesh& m : rig_->meshes_)
+      if (!m.is_normal) scene_extent_ = std::max(scene_extent_, m.diagonal);
+    if (scene_extent_ <= 0) scene_extent_ = 1;
+  }
+
+  void compareScenes(const Scene& c, const Scene& e, Expression& ex) {
+    NodeKeys ek = computeNodeKeys(e);
+    const std::string cfile = fileName(c.file), efile = fileName(e.file);
+    for (const auto& [key, cn] : canon_keys_.ordered) {
+      auto it = ek.by_key.find(key);
+      if (it == ek.by_key.end()) {
+        // Reported where it should be: inside the nearest enclosing node that both files have.
+        SourceLoc at{e.file, 0, 0};
+        for (std::string k = key; canon_keys_.parent_of.count(k);) {
+          k = canon_keys_.parent_of.at(k);
+          auto p = ek.by_key.find(k);
+          if (p != ek.by_key.end()) {
+            at = p->second->loc;
+            break;
+          }
+        }
+        sink_.error(at, typeName(cn) + " '" + key + "' of the canonical face (" + where(cn->loc) +
+                            ") is missing in this expression");
+        continue;
+      }
+      Node* en = it->second;
+      if (en->type->name != cn->type->name) {
+        sink_.error(en->loc, "'" + key + "' is a " + typeName(en) + " here but a " + typeName(cn) + " in the canonical face (" +
+                                 where(cn->loc) + ")");
+        continue;
+      }
+      compareNode(key, cn, en, ex);
+    }
+    for (const auto& [key, en] : ek.ordered)
+      if (!canon_keys_.by_key.count(key))
+        sink_.error(en->loc, typeName(en) + " '" + key + "' is not in the canonical face (" + cfile + "): a node was added");
+    // Deterministic order of the deltas: by mesh / transform / field index.
+    std::sort(ex.meshes.begin(), ex.meshes.end(), [](const MeshDelta& a, const MeshDelta& b) { return a.mesh < b.mesh; });
+    std::sort(ex.rigid.begin(), ex.rigid.end(),
+              [](const RigidDelta& a, const RigidDelta& b) { return a.transform < b.transform; });
+    std::sort(ex.fields.begin(), ex.fields.end(), [](const FieldDelta& a, const FieldDelta& b) { return a.field < b.field; });
+  }
+
+  static std::string typeName(const Node* n) { return n->type->name; }
+
+  void compareNode(const std::string& key, const Node* c, const Node* e, Expression& ex) {
+    const NodeType* t = c->type;
+    bool is_transform = t->builtin && t->name == "Transform";
+    bool is_points = t->builtin && (t->name == "Coordinate" || t->name == "Normal");
+    for (std::size_t fi = 0; fi < t->fields.size(); ++fi) {
+      const FieldDecl& d = t->fields[fi];
+      if (d.access != Access::kField && d.access != Access::kExposedField) continue;
+      const FieldValue& a = c->value(d.name);
+      const FieldValue& b = e->value(d.name);
+      if (a.storage() == Storage::kNode) continue;  // structure: compared through the keys
+      if (a.sameScalars(b)) continue;
+      SourceLoc at = fieldLoc(e, d.name);
+      if (is_points && (d.name == "point" || d.name == "vector")) {
+        comparePoints(c, e, a, b, at, ex);
+        continue;
+      }
+      if (is_transform && (d.name == "translation" || d.name == "rotation" || d.name == "scale")) continue;
+      if (a.storage() == Storage::kFloat) {
+        if (a.floats().size() != b.floats().size()) {
+          sink_.warning(at, std::string(fieldTypeName(d.type)) + " field '" + d.name + "' of '" + key + "' has " +
+                                std::to_string(b.elementCount()) + " values here but " + std::to_string(a.elementCount()) +
+                                " in the canonical face: the change cannot be carried into the rig");
+          continue;
+        }
+        addFieldDelta(key, d, a, b, ex);
+        continue;
+      }
+      if (a.storage() == Storage::kInt && (isIndexField(d.name) || d.type == FieldType::MFInt32)) {
+        sink_.error(at, "'" + d.name + "' of " + t->name + " '" + key + "' differs from the canonical face (" +
+                            where(fieldLoc(c, d.name)) + "): expressions must keep the topology");
+        continue;
+      }
+      sink_.warning(at, std::string(fieldTypeName(d.type)) + " field '" + d.name + "' of '" + key +
+                            "' differs from the canonical face; only numeric changes are carried into the rig, so this "
+                            "one is left out");
+    }
+    if (is_transform) compareTransform(key, c, e, ex);
+  }
+
+  static SourceLoc fieldLoc(const Node* n, const std::string& field) {
+    int i = n->findField(field);
+    const FieldEntry* en = i >= 0 ? n->entry(static_cast<std::uint32_t>(i)) : nullptr;
+    return en ? en->loc : n->loc;
+  }
+
+  void comparePoints(const Node* c, const Node* e, const FieldValue& a, const FieldValue& b, SourceLoc at,
+                     Expression& ex) {
+    std::uint32_t mi = mesh_index_.at(c);
+    const RigMesh& m = rig_->meshes_[mi];
+    if (a.floats().size() != b.floats().size()) {
+      sink_.error(at, std::string(m.is_normal ? "Normal" : "Coordinate") + " '" + m.key + "' has " +
+                          std::to_string(b.elementCount()) + " points here but " + std::to_string(a.elementCount()) +
+                          " in the canonical face (" + where(c->loc) + ")");
+      return;
+    }
+    (void)e;
+    // "Moved" = moved by more than the tolerance, a fraction of the mesh's bounding-box diagonal.
+    double limit = opts_.tolerance * (m.diagonal > 0 ? m.diagonal : 1.0);
+    MeshDelta md;
+    md.mesh = mi;
+    const auto& fa = a.floats();
+    const auto& fb = b.floats();
+    for (std::size_t i = 0; i * 3 < fa.size(); ++i) {
+      Vec3 d(fb[3 * i] - fa[3 * i], fb[3 * i + 1] - fa[3 * i + 1], fb[3 * i + 2] - fa[3 * i + 2]);
+      if (length(d) > limit) {
+        md.indices.push_back(static_cast<std::uint32_t>(i));
+        md.offsets.push_back(d);
+      }
+    }
+    if (!md.indices.empty()) ex.meshes.push_back(std::move(md));
+  }
+
+  void compareTransform(const std::string& key, const Node* c, const Node* e, Expression& ex) {
+    std::uint32_t ti = transform_index_.at(c);
+    const RigTransform& base = rig_->transforms_[ti];
+    Vec3 te = v3(e->value("translation"));
+    Quat qe = q4(e->value("rotation"));
+    Vec3 se = v3(e->value("scale"));
+    RigidDelta rd;
+    rd.transform = ti;
+    rd.translation = te - base.translation;
+    // The rotation change R_expr * R_canon^-1: applied before the canonical rotation it gives the
+    // expression's rotation, about the same center (clause 6.52 keeps the center out of R).
+    Quat qd = (qe * base.rotation.conjugate()).normalized();
+    double ax, ay, az, angle;
+    qd.toAxisAngle(ax, ay, az, angle);
+    rd.axis = Vec3(static_cast<float>(ax), static_cast<float>(ay), static_cast<float>(az));
+    rd.angle = static_cast<float>(angle);
+    bool scale_ok = true;
+    for (int k = 0; k < 3; ++k) {
+      if (se[k] == base.scale[k]) continue;
+      if (base.scale[k] == 0 || se[k] / base.scale[k] <= 0) {
+        sink_.warning(fieldLoc(e, "scale"), "scale of Transform '" + key + "' changes sign or from zero; a ratio cannot "
+                                                                             "express that, so the scale change is left out");
+        scale_ok = false;
+        break;
+      }
+    }
+    if (scale_ok)
+      for (int k = 0; k < 3; ++k) rd.scale_ratio[k] = se[k] == base.scale[k] ? 1.0f : se[k] / base.scale[k];
+    // Tolerances: translation relative to the face's size, like vertices; angles in radians.
+    double limit = opts_.tolerance * scene_extent_;
+    bool moved = length(rd.translation) > limit || rd.angle > 1e-6;
+    for (int k = 0; k < 3; ++k) moved = moved || std::fabs(rd.scale_ratio[k] - 1.0f) > 1e-6f;
+    if (!moved) return;
+    if (length(rd.translation) <= limit) rd.translation = Vec3{};
+    if (rd.angle <= 1e-6) {
+      rd.angle = 0;
+      rd.axis = Vec3{0, 0, 1};
+    }
+    ex.rigid.push_back(rd);
+  }
+
+  void addFieldDelta(const std::string& key, const FieldDecl& d, const FieldValue& a, const FieldValue& b,
+                     Expression& ex) {
+    std::string id = key + "\n" + d.name;
+    auto it = field_index_.find(id);
+    std::uint32_t fi;
+    if (it == field_index_.end()) {
+      RigField f;
+      f.node_key = key;
+      f.field = d.name;
+      f.type = d.type;
+      f.base = a.floats();
+      fi = static_cast<std::uint32_t>(rig_->fields_.size());
+      rig_->fields_.push_back(std::move(f));
+      field_index_[id] = fi;
+    } else {
+      fi = it->second;
+    }
+    FieldDelta fd;
+    fd.field = fi;
+    for (std::size_t i = 0; i < a.floats().size(); ++i) fd.delta.push_back(b.floats()[i] - a.floats()[i]);
+    ex.fields.push_back(std::move(fd));
+  }
+
+  const ExtractOptions& opts_;
+  DiagnosticSink& sink_;
+  std::unique_ptr<FaceRig> rig_;
+  NodeKeys canon_keys_;
+  std::unordered_map<const Node*, std::uint32_t> mesh_index_, transform_index_;
+  std::unordered_map<std::string, std::uint32_t> field_index_;
+  float scene_extent_ = 0;
+};
+
+std::unique_ptr<FaceRig> FaceRig::extract(const Scene& canonical, const std::vector<std::string>& names,
+                                          const std::vector<const Scene*>& expressions, const ExtractOptions& opts,
+                                          DiagnosticSink& sink) {
+  RigBuilder b(opts, sink);
+  return b.run(canonical, names, expressions);
+}
+
+}  // namespace iface

@@ -1,0 +1,152 @@
+// The face rig (paper section 3): a canonical face and a library of expressions, each stored as
+// its difference from the canonical face — the indices and offsets of the vertices that moved,
+// and the rigid changes (rotation, translation, scale) of the transforms that moved — plus any
+// other numeric field that changed (a Material colour). A pose is a weight per expression;
+// weights are unbounded and negative weights give the opposite expression.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "iface/base/diagnostics.h"
+#include "iface/base/math.h"
+#include "iface/scene/node.h"
+
+namespace iface {
+
+// One Coordinate node of the face (a "mesh"): matched across files by its key.
+struct RigMesh {
+  std::string key;          // DEF name, or the path from the nearest DEF'd node (docs/rig.md)
+  std::vector<Vec3> points; // canonical positions
+  float diagonal = 0;       // bounding-box diagonal of the points (the unit of the tolerance)
+  bool is_normal = false;   // a Normal node's vectors rather than a Coordinate's points
+};
+
+// One Transform of the face.
+struct RigTransform {
+  std::string key;
+  Vec3 translation, scale{1, 1, 1}, center;
+  Quat rotation, scale_orientation;
+};
+
+// One other numeric field that some expression changes (SFFloat, SFVec2f, SFVec3f, SFColor and
+// their MF forms): its node key, field name and canonical value.
+struct RigField {
+  std::string node_key;
+  std::string field;
+  FieldType type = FieldType::SFFloat;
+  std::vector<float> base;
+};
+
+struct MeshDelta {
+  std::uint32_t mesh = 0;              // index into FaceRig::meshes()
+  std::vector<std::uint32_t> indices;  // strictly increasing point indices that moved
+  std::vector<Vec3> offsets;           // expression - canonical, at weight 1
+};
+
+struct RigidDelta {
+  std::uint32_t transform = 0;  // index into FaceRig::transforms()
+  Vec3 translation;             // expression - canonical
+  Vec3 axis{0, 0, 1};           // of R_expr * R_canon^-1 (unit)
+  float angle = 0;              // radians, in [0, pi]
+  Vec3 scale_ratio{1, 1, 1};    // expression / canonical, per axis
+};
+
+struct FieldDelta {
+  std::uint32_t field = 0;   // index into FaceRig::fields()
+  std::vector<float> delta;  // expression - canonical
+};
+
+struct Expression {
+  std::string name;
+  std::vector<MeshDelta> meshes;  // also the deltas of explicit Normal vectors (RigMesh::is_normal)
+  std::vector<RigidDelta> rigid;
+  std::vector<FieldDelta> fields;
+};
+
+// A posed face, as flat arrays (what a renderer consumes each frame).
+struct PosedRig {
+  std::vector<std::vector<Vec3>> points;  // per mesh
+  std::vector<RigTransform> transforms;   // per transform: the posed fields
+  std::vector<std::vector<float>> fields; // per field
+  std::vector<double> scratch;            // working space of pose() (kept to avoid allocation)
+};
+
+struct ExtractOptions {
+  // A point "moved" when it moved more than this fraction of its mesh's bounding-box diagonal.
+  // Unit: fraction of the diagonal (1e-6 = one millionth).
+  double tolerance = 1e-6;
+};
+
+class FaceRig {
+ public:
+  FaceRig();
+  ~FaceRig();
+  FaceRig(FaceRig&&) noexcept;
+  FaceRig& operator=(FaceRig&&) noexcept;
+
+  // Extracts a rig from a canonical face and expression faces (the same scene with edited
+  // geometry or transforms). Meshes and transforms are matched by DEF name, or by their path
+  // from the nearest DEF'd node. Mismatches (point counts, coordIndex, a node missing, added or of
+  // another type) are errors citing both files; changes that cannot be carried (a string, a
+  // boolean) are warnings. Returns nullptr when there were errors.
+  static std::unique_ptr<FaceRig> extract(const Scene& canonical, const std::vector<std::string>& names,
+                                          const std::vector<const Scene*>& expressions, const ExtractOptions& opts,
+                                          DiagnosticSink& sink);
+
+  // The rig file (docs/rig-format.md). load() reports problems with the file's name.
+  static std::unique_ptr<FaceRig> load(const std::string& path, DiagnosticSink& sink);
+  static std::unique_ptr<FaceRig> fromBytes(std::string_view bytes, const std::string& name, DiagnosticSink& sink);
+  std::string toBytes() const;
+  std::string save(const std::string& path) const;  // "" or an error message
+
+  const std::vector<std::string>& expressionNames() const { return names_; }
+  // Index of an expression by name, or -1.
+  int find(std::string_view name) const;
+  const std::vector<Expression>& expressions() const { return expressions_; }
+  const std::vector<RigMesh>& meshes() const { return meshes_; }
+  const std::vector<RigTransform>& transforms() const { return transforms_; }
+  const std::vector<RigField>& fields() const { return fields_; }
+  double tolerance() const { return tolerance_; }
+
+  // The canonical face (PROTO instances expanded), as a scene.
+  const Scene& canonicalScene() const;
+
+  // Poses into `out` (sized on first use; later calls with the same rig allocate nothing).
+  // weights has one entry per expression (fewer: the rest are 0).
+  // Vertex offsets and translations scale linearly with the weight; a rotation's angle scales
+  // linearly about its axis; scale goes as ratio^weight. Several expressions combine the same way
+  // whatever their order: offsets and translations add, scale ratios multiply, and rotations add
+  // their rotation vectors (axis * angle * weight) before turning back into one rotation, which is
+  // then applied before the canonical rotation (docs/rig.md).
+  void pose(std::span<const float> weights, PosedRig& out) const;
+
+  // A VRML97 scene of the face in that pose: the canonical scene with points, normals, transforms
+  // and fields replaced. For explicit Normal nodes the posed vectors are renormalised.
+  std::unique_ptr<Scene> poseScene(std::span<const float> weights) const;
+
+  // Applies a posed state to a copy of the canonical scene (what poseScene does).
+  std::unique_ptr<Scene> sceneFor(const PosedRig& posed) const;
+
+ private:
+  friend class RigBuilder;
+  friend class RigReader;
+  std::vector<std::string> names_;
+  std::vector<Expression> expressions_;
+  std::vector<RigMesh> meshes_;
+  std::vector<RigTransform> transforms_;
+  std::vector<RigField> fields_;
+  double tolerance_ = 1e-6;
+  std::string canonical_text_;            // the canonical scene as canonical VRML97 text
+  std::unique_ptr<Scene> canonical_;      // parsed from canonical_text_
+};
+
+// Weights by name: "NAME=W" settings over a rig's expressions (later ones win). Unknown names are
+// errors listed in *error.
+bool weightsFromSettings(const FaceRig& rig, const std::vector<std::string>& settings, std::vector<float>& weights,
+                         std::string* error);
+
+}  // namespace iface

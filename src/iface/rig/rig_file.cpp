@@ -1,0 +1,309 @@
+// The rig file (docs/rig-format.md): a small binary container of tagged sections.
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+
+#include "iface/base/file_io.h"
+#include "iface/rig/keys.h"
+#include "iface/rig/rig.h"
+#include "parsers/vrml97/parser.h"
+
+namespace iface {
+
+namespace {
+
+constexpr char kMagic[8] = {'I', 'F', 'R', 'I', 'G', '\0', '\r', '\n'};
+constexpr std::uint32_t kVersion = 1;
+
+class Out {
+ public:
+  void u32(std::uint32_t v) { raw(&v, 4); }
+  void u64(std::uint64_t v) { raw(&v, 8); }
+  void f32(float v) { raw(&v, 4); }
+  void raw(const void* p, std::size_t n) { s.append(static_cast<const char*>(p), n); }
+  void vec3(const Vec3& v) {
+    f32(v.x);
+    f32(v.y);
+    f32(v.z);
+  }
+  std::string s;
+};
+
+class In {
+ public:
+  In(std::string_view d) : d_(d) {}
+  bool u32(std::uint32_t& v) { return raw(&v, 4); }
+  bool u64(std::uint64_t& v) { return raw(&v, 8); }
+  bool f32(float& v) { return raw(&v, 4); }
+  bool vec3(Vec3& v) { return f32(v.x) && f32(v.y) && f32(v.z); }
+  bool raw(void* p, std::size_t n) {
+    if (d_.size() - pos_ < n) return false;
+    std::memcpy(p, d_.data() + pos_, n);
+    pos_ += n;
+    return true;
+  }
+  std::size_t left() const { return d_.size() - pos_; }
+  bool take(std::string_view& out, std::size_t n) {
+    if (left() < n) return false;
+    out = d_.substr(pos_, n);
+    pos_ += n;
+    return true;
+  }
+
+ private:
+  std::string_view d_;
+  std::size_t pos_ = 0;
+};
+
+void section(Out& o, const char tag[4], const std::string& payload) {
+  o.raw(tag, 4);
+  o.u32(0);  // reserved (flags)
+  o.u64(payload.size());
+  o.s += payload;
+}
+
+}  // namespace
+
+std::string FaceRig::toBytes() const {
+  nlohmann::json meta;
+  meta["generator"] = "InterFace iface 0.1.0";
+  meta["tolerance"] = tolerance_;
+  meta["expressions"] = names_;
+  nlohmann::json meshes = nlohmann::json::array();
+  for (const RigMesh& m : meshes_)
+    meshes.push_back({{"key", m.key}, {"points", m.points.size()}, {"normal", m.is_normal}, {"diagonal", m.diagonal}});
+  meta["meshes"] = meshes;
+  nlohmann::json transforms = nlohmann::json::array();
+  for (const RigTransform& t : transforms_) transforms.push_back({{"key", t.key}});
+  meta["transforms"] = transforms;
+  nlohmann::json fields = nlohmann::json::array();
+  for (const RigField& f : fields_)
+    fields.push_back({{"node", f.node_key}, {"field", f.field}, {"type", std::string(fieldTypeName(f.type))}, {"base", f.base}});
+  meta["fields"] = fields;
+
+  Out deltas;
+  deltas.u32(static_cast<std::uint32_t>(expressions_.size()));
+  for (const Expression& e : expressions_) {
+    deltas.u32(static_cast<std::uint32_t>(e.meshes.size()));
+    for (const MeshDelta& m : e.meshes) {
+      deltas.u32(m.mesh);
+      deltas.u32(static_cast<std::uint32_t>(m.indices.size()));
+      deltas.raw(m.indices.data(), m.indices.size() * 4);
+      for (const Vec3& v : m.offsets) deltas.vec3(v);
+    }
+    deltas.u32(static_cast<std::uint32_t>(e.rigid.size()));
+    for (const RigidDelta& r : e.rigid) {
+      deltas.u32(r.transform);
+      deltas.vec3(r.translation);
+      deltas.vec3(r.axis);
+      deltas.f32(r.angle);
+      deltas.vec3(r.scale_ratio);
+    }
+    deltas.u32(static_cast<std::uint32_t>(e.fields.size()));
+    for (const FieldDelta& f : e.fields) {
+      deltas.u32(f.field);
+      deltas.u32(static_cast<std::uint32_t>(f.delta.size()));
+      deltas.raw(f.delta.data(), f.delta.size() * 4);
+    }
+  }
+  Out o;
+  o.raw(kMagic, 8);
+  o.u32(kVersion);
+  o.u32(3);  // sections
+  section(o, "META", meta.dump());
+  section(o, "SCNE", gzipCompress(canonical_text_));
+  section(o, "DLTA", deltas.s);
+  return o.s;
+}
+
+std::string FaceRig::save(const std::string& path) const { return writeFile(path, toBytes()); }
+
+class RigReader {
+ public:
+  RigReader(const std::string& name, DiagnosticSink& sink) : file_(internFileName(name)), name_(name), sink_(sink) {}
+
+  bool fail(const std::string& msg) {
+    sink_.error({file_, 0, 0}, "rig file: " + msg);
+    return false;
+  }
+
+  std::unique_ptr<FaceRig> read(std::string_view bytes) {
+    auto rig = std::make_unique<FaceRig>();
+    if (!parse(bytes, *rig)) return nullptr;
+    return rig;
+  }
+
+ private:
+  bool parse(std::string_view bytes, FaceRig& rig) {
+    In in(bytes);
+    char magic[8];
+    if (!in.raw(magic, 8) || std::memcmp(magic, kMagic, 8) != 0) return fail("not an InterFace rig (bad magic bytes)");
+    std::uint32_t version = 0, count = 0;
+    if (!in.u32(version) || !in.u32(count)) return fail("truncated header");
+    if (version != kVersion)
+      return fail("version " + std::to_string(version) + " is not supported (this build reads version " +
+                  std::to_string(kVersion) + ")");
+    std::string_view meta, scene, deltas;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      char tag[4];
+      std::uint32_t flags;
+      std::uint64_t size;
+      if (!in.raw(tag, 4) || !in.u32(flags) || !in.u64(size)) return fail("truncated section header");
+      std::string_view payload;
+      if (size > in.left() || !in.take(payload, static_cast<std::size_t>(size))) return fail("truncated section");
+      std::string t(tag, 4);
+      if (t == "META") meta = payload;
+      else if (t == "SCNE") scene = payload;
+      else if (t == "DLTA") deltas = payload;
+      // Unknown sections are skipped: later minor additions stay readable.
+    }
+    if (meta.empty() || scene.empty() || deltas.empty()) return fail("a META, SCNE or DLTA section is missing");
+    nlohmann::json j = nlohmann::json::parse(meta, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return fail("META is not valid JSON");
+    try {
+      rig.tolerance_ = j.at("tolerance").get<double>();
+      rig.names_ = j.at("expressions").get<std::vector<std::string>>();
+      for (const auto& m : j.at("meshes")) {
+        RigMesh rm;
+        rm.key = m.at("key").get<std::string>();
+        rm.is_normal = m.at("normal").get<bool>();
+        rm.diagonal = m.at("diagonal").get<float>();
+        rm.points.resize(m.at("points").get<std::size_t>());
+        rig.meshes_.push_back(std::move(rm));
+      }
+      for (const auto& t : j.at("transforms")) {
+        RigTransform rt;
+        rt.key = t.at("key").get<std::string>();
+        rig.transforms_.push_back(rt);
+      }
+      for (const auto& f : j.at("fields")) {
+        RigField rf;
+        rf.node_key = f.at("node").get<std::string>();
+        rf.field = f.at("field").get<std::string>();
+        auto ft = fieldTypeFromName(f.at("type").get<std::string>());
+        if (!ft || storageOf(*ft) != Storage::kFloat) return fail("field '" + rf.field + "' has a bad type");
+        rf.type = *ft;
+        rf.base = f.at("base").get<std::vector<float>>();
+        rig.fields_.push_back(std::move(rf));
+      }
+    } catch (const nlohmann::json::exception& e) {
+      return fail(std::string("META is incomplete: ") + e.what());
+    }
+    Result<std::string> text = gunzip(scene);
+    if (!text.ok()) return fail("SCNE: " + text.error());
+    rig.canonical_text_ = std::move(*text);
+    DiagnosticSink scene_sink;
+    ParseOptions po;
+    po.resolve_externprotos = false;
+    rig.canonical_ = parseVrml(rig.canonical_text_, name_ + "#canonical", po, scene_sink);
+    if (scene_sink.hasErrors()) return fail("the canonical face does not parse: " + formatDiagnostic(scene_sink.diagnostics()[0]));
+    if (!bindScene(rig)) return false;
+    return readDeltas(deltas, rig);
+  }
+
+  // Canonical values come from the scene, found by key.
+  bool bindScene(FaceRig& rig) {
+    NodeKeys keys = computeNodeKeys(*rig.canonical_);
+    for (RigMesh& m : rig.meshes_) {
+      auto it = keys.by_key.find(m.key);
+      if (it == keys.by_key.end()) return fail("mesh '" + m.key + "' is not in the canonical face");
+      const auto& f = it->second->value(m.is_normal ? "vector" : "point").floats();
+      if (f.size() != m.points.size() * 3)
+        return fail("mesh '" + m.key + "' has " + std::to_string(f.size() / 3) + " points, the META says " +
+                    std::to_string(m.points.size()));
+      for (std::size_t i = 0; i < m.points.size(); ++i) m.points[i] = Vec3(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+    }
+    for (RigTransform& t : rig.transforms_) {
+      auto it = keys.by_key.find(t.key);
+      if (it == keys.by_key.end() || it->second->type->name != "Transform")
+        return fail("transform '" + t.key + "' is not in the canonical face");
+      const Node* n = it->second;
+      auto v3 = [&](const char* f) {
+        const auto& x = n->value(f).floats();
+        return Vec3(x[0], x[1], x[2]);
+      };
+      auto q4 = [&](const char* f) {
+        const auto& x = n->value(f).floats();
+        return Quat::fromAxisAngle(x[0], x[1], x[2], x[3]);
+      };
+      t.translation = v3("translation");
+      t.scale = v3("scale");
+      t.center = v3("center");
+      t.rotation = q4("rotation");
+      t.scale_orientation = q4("scaleOrientation");
+    }
+    return true;
+  }
+
+  bool readDeltas(std::string_view bytes, FaceRig& rig) {
+    In in(bytes);
+    std::uint32_t ne = 0;
+    if (!in.u32(ne) || ne != rig.names_.size()) return fail("DLTA: the expression count does not match META");
+    for (std::uint32_t e = 0; e < ne; ++e) {
+      Expression ex;
+      ex.name = rig.names_[e];
+      std::uint32_t nm = 0;
+      if (!in.u32(nm)) return fail("DLTA truncated");
+      for (std::uint32_t k = 0; k < nm; ++k) {
+        MeshDelta md;
+        std::uint32_t n = 0;
+        if (!in.u32(md.mesh) || !in.u32(n)) return fail("DLTA truncated");
+        if (md.mesh >= rig.meshes_.size()) return fail("DLTA: mesh index out of range");
+        if (static_cast<std::uint64_t>(n) * 16 > in.left()) return fail("DLTA truncated");
+        md.indices.resize(n);
+        md.offsets.resize(n);
+        if (!in.raw(md.indices.data(), std::size_t{n} * 4)) return fail("DLTA truncated");
+        for (Vec3& v : md.offsets)
+          if (!in.vec3(v)) return fail("DLTA truncated");
+        std::size_t points = rig.meshes_[md.mesh].points.size();
+        for (std::uint32_t i = 0; i < n; ++i)
+          if (md.indices[i] >= points || (i > 0 && md.indices[i] <= md.indices[i - 1]))
+            return fail("expression '" + ex.name + "': vertex indices out of range or not increasing");
+        ex.meshes.push_back(std::move(md));
+      }
+      std::uint32_t nr = 0;
+      if (!in.u32(nr)) return fail("DLTA truncated");
+      for (std::uint32_t k = 0; k < nr; ++k) {
+        RigidDelta r;
+        if (!in.u32(r.transform) || !in.vec3(r.translation) || !in.vec3(r.axis) || !in.f32(r.angle) ||
+            !in.vec3(r.scale_ratio))
+          return fail("DLTA truncated");
+        if (r.transform >= rig.transforms_.size()) return fail("DLTA: transform index out of range");
+        ex.rigid.push_back(r);
+      }
+      std::uint32_t nf = 0;
+      if (!in.u32(nf)) return fail("DLTA truncated");
+      for (std::uint32_t k = 0; k < nf; ++k) {
+        FieldDelta f;
+        std::uint32_t n = 0;
+        if (!in.u32(f.field) || !in.u32(n)) return fail("DLTA truncated");
+        if (f.field >= rig.fields_.size() || n != rig.fields_[f.field].base.size()) return fail("DLTA: bad field delta");
+        f.delta.resize(n);
+        if (!in.raw(f.delta.data(), std::size_t{n} * 4)) return fail("DLTA truncated");
+        ex.fields.push_back(std::move(f));
+      }
+      rig.expressions_.push_back(std::move(ex));
+    }
+    return true;
+  }
+
+  FileId file_;
+  std::string name_;
+  DiagnosticSink& sink_;
+};
+
+std::unique_ptr<FaceRig> FaceRig::fromBytes(std::string_view bytes, const std::string& name, DiagnosticSink& sink) {
+  RigReader r(name, sink);
+  return r.read(bytes);
+}
+
+std::unique_ptr<FaceRig> FaceRig::load(const std::string& path, DiagnosticSink& sink) {
+  Result<std::string> data = readFile(path);
+  if (!data.ok()) {
+    sink.error({internFileName(path), 0, 0}, "cannot read rig: " + data.error());
+    return nullptr;
+  }
+  return fromBytes(*data, path, sink);
+}
+
+}  // namespace iface
