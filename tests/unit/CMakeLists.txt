@@ -29,3 +29,7 @@ add_subdirectory(anim)
 iface_add_gtest(rig_test
   SOURCES rig/rig_test.cpp
   DEPS iface_rig LABELS rig)
+
+iface_add_gtest(render_test
+  SOURCES render/render_test.cpp
+  DEPS iface_render iface_vrml97 LABELS rig)
