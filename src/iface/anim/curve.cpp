@@ -241,7 +241,7 @@ double Curve::evaluate(double t, std::uint64_t seed) const {
       return 0.5 * (1.0 + std::cos(kTwoPi * d / width));
     }
     case CurveKind::kNoise:
-      return p_[1] * perlinNoise1(p_[0] * t, seed);
+      return p_[1] * perlinNoise1(p_[0] * t + noiseOffset(seed), seed);
   }
   return 0.0;
 }

@@ -10,7 +10,7 @@
 //   sine     A F [P [O]]             O + A sin(2 pi (F t + P)); F in Hz, P in periods
 //   cosine   A F [P [O]]             O + A cos(2 pi (F t + P))
 //   impulse  I J W                   one pulse of width W per interval I, jittered by up to +-J
-//   noise    F A                     A * gradient noise at F t (F in Hz)
+//   noise    F A                     A * gradient noise at F t + o (F in Hz, o a seeded shift)
 // Before the first key and after the last one, linear and spline hold the end values.
 #pragma once
 

@@ -10,6 +10,11 @@ double noiseGradient(std::int64_t i, std::uint64_t seed) {
   return 2.0 * unitFromBits(hashCombine(seed, static_cast<std::uint64_t>(i))) - 1.0;
 }
 
+double noiseOffset(std::uint64_t seed) {
+  constexpr std::uint64_t kSalt = 0x6E6F6973654F6666ull;  // "noiseOff": apart from the gradients' hashes
+  return unitFromBits(hashCombine(seed ^ kSalt, 0));
+}
+
 double perlinNoise1(double x, std::uint64_t seed) {
   double fl = std::floor(x);
   auto i = static_cast<std::int64_t>(fl);

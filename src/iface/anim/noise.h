@@ -24,4 +24,9 @@ double noiseGradient(std::int64_t i, std::uint64_t seed);
 // sum onto it, reached at f = 0.5 with g0 = 1, g1 = -1); C2 in x; deterministic for a seed.
 double perlinNoise1(double x, std::uint64_t seed);
 
+// A shift of the lattice in [0, 1) hashed from the seed. The noise curve evaluates
+// perlinNoise1(F t + noiseOffset(seed), seed), so that noise entries of the same frequency (the
+// Sneeze's roty and rotz) do not all pass through 0 at the same instants. Unit: lattice cells.
+double noiseOffset(std::uint64_t seed);
+
 }  // namespace iface::anim

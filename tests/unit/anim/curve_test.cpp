@@ -209,9 +209,14 @@ TEST(Noise, IsBoundedSmoothAndDeterministic) {
 }
 
 TEST(Curve, NoiseScalesFrequencyAndAmplitude) {
-  Curve c = Curve::noise(0.3, 0.6);  // the Sneeze's rotz: 0.6 * noise(0.3 t)
-  for (double t = 0; t < 20; t += 0.37) EXPECT_NEAR(c.evaluate(t, 3), 0.6 * perlinNoise1(0.3 * t, 3), kEps);
-  EXPECT_EQ(Curve::noise(2.0, 5.0).evaluate(1.5, 3), 0.0);  // 2 * 1.5 = 3: a lattice point
+  Curve c = Curve::noise(0.3, 0.6);  // the Sneeze's rotz: 0.6 * noise(0.3 t + o)
+  const double o = noiseOffset(3);
+  EXPECT_GE(o, 0.0);
+  EXPECT_LT(o, 1.0);
+  for (double t = 0; t < 20; t += 0.37) EXPECT_NEAR(c.evaluate(t, 3), 0.6 * perlinNoise1(0.3 * t + o, 3), kEps);
+  // 2 t + o is a lattice point at t = (1 - o) / 2: there the noise is 0.
+  EXPECT_NEAR(Curve::noise(2.0, 5.0).evaluate((1.0 - o) / 2.0, 3), 0.0, 1e-12);
+  EXPECT_NE(noiseOffset(3), noiseOffset(4));
 }
 
 TEST(CurveParams, CountsAndValuesAreChecked) {
