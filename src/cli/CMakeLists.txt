@@ -2,8 +2,9 @@
 iface_add_library(iface_cli_verbs
   SOURCES args.cpp common.cpp cmd_check.cpp cmd_fmt.cpp cmd_info.cpp
     cmd_extract.cpp cmd_rig.cpp cmd_pose.cpp cmd_import_tri.cpp
+    anim_common.cpp cmd_weights.cpp cmd_live.cpp
     cmd_render.cpp cmd_sheet.cpp
-  DEPS iface_vrml97 iface_vrml_writer iface_rig iface_tri iface_render)
+  DEPS iface_vrml97 iface_vrml_writer iface_rig iface_tri iface_render iface_anim_parsers Threads::Threads)
 
 add_executable(iface main.cpp)
 target_link_libraries(iface PRIVATE iface_cli_verbs iface_warnings)

@@ -9,6 +9,8 @@ int runExtract(int argc, char** argv);
 int runRig(int argc, char** argv);
 int runPose(int argc, char** argv);
 int runImportTri(int argc, char** argv);
+int runWeights(int argc, char** argv);
+int runLive(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runSheet(int argc, char** argv);
 }  // namespace iface::cli

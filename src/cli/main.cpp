@@ -22,6 +22,8 @@ const Verb kVerbs[] = {
     {"rig", iface::cli::runRig, "describe a rig (rig info RIG --json)"},
     {"pose", iface::cli::runPose, "write the face in one pose (weights per expression)"},
     {"import-tri", iface::cli::runImportTri, "FaceGen TRI head to a canonical face and one file per morph"},
+    {"weights", iface::cli::runWeights, "the composited weight timeline of a scene script (CSV or JSON)"},
+    {"live", iface::cli::runLive, "drive the face from commands on stdin; one JSON line of weights per frame"},
     {"render", iface::cli::runRender, "draw a preview PNG of a VRML file or a posed rig"},
     {"sheet", iface::cli::runSheet, "a contact sheet PNG: the canonical face and every expression"},
 };

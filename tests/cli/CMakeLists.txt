@@ -3,3 +3,8 @@ iface_add_gtest(cli_test
   SOURCES cli_test.cpp
   DEPS iface_base LABELS cli)
 add_dependencies(cli_test iface)
+
+iface_add_gtest(anim_cli_test
+  SOURCES anim_cli_test.cpp
+  DEPS iface_base LABELS cli)
+add_dependencies(anim_cli_test iface)
