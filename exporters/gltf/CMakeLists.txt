@@ -5,3 +5,8 @@ target_include_directories(iface_tinygltf SYSTEM PUBLIC ${TINYGLTF_INCLUDE_DIR})
 target_link_libraries(iface_tinygltf PUBLIC nlohmann_json::nlohmann_json PkgConfig::STB)
 set_target_properties(iface_tinygltf PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
+
+iface_add_library(iface_gltf
+  SOURCES scene_export.cpp rig_export.cpp reduce.cpp draco.cpp meshopt.cpp
+  DEPS iface_rig iface_anim iface_render
+  PRIVATE_DEPS iface_tinygltf draco::draco Eigen3::Eigen meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)

@@ -6,6 +6,13 @@ iface_add_library(iface_cli_verbs
     cmd_render.cpp cmd_sheet.cpp
   DEPS iface_vrml97 iface_vrml_writer iface_rig iface_tri iface_render iface_anim_parsers Threads::Threads)
 
+# The glTF verbs need the glTF exporter (IFACE_WITH_GLTF).
+if(IFACE_WITH_GLTF)
+  target_sources(iface_cli_verbs PRIVATE cmd_convert.cpp cmd_bake.cpp)
+  target_link_libraries(iface_cli_verbs PUBLIC iface_gltf)
+  target_compile_definitions(iface_cli_verbs PUBLIC IFACE_HAVE_GLTF=1)
+endif()
+
 add_executable(iface main.cpp)
 target_link_libraries(iface PRIVATE iface_cli_verbs iface_warnings)
 set_target_properties(iface PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -18,6 +18,8 @@ int runExtract(int argc, char** argv) {
                                                           "in BLE order"});
   opts.push_back({"--dir", "", true, false, "DIR", "take DIR/canonical.wrl and every other .wrl in DIR (in the order of "
                                                    "DIR/order.txt when present, else by name)"});
+  opts.push_back({"--order", "", true, false, "FILE", "with --dir: the expressions to take, one per line, 'NAME' (the file "
+                                                      "NAME.wrl) or 'NAME = FILE' (relative to DIR), in BLE order"});
   opts.push_back({"--output", "-o", true, false, "RIG", "the rig file to write"});
   opts.push_back({"--tolerance", "", true, false, "T", "a vertex moved when it moved more than T times its mesh's "
                                                        "bounding-box diagonal (default 1e-6)"});
@@ -52,13 +54,25 @@ int runExtract(int argc, char** argv) {
       std::fprintf(stderr, "iface extract: error: %s not found\n", canonical.c_str());
       return kExitError;
     }
-    std::ifstream order(dir / "order.txt");
+    fs::path order_path = args.has("--order") ? fs::path(args.get("--order")) : dir / "order.txt";
+    std::ifstream order(order_path);
+    if (args.has("--order") && !order) {
+      std::fprintf(stderr, "iface extract: error: cannot read %s\n", order_path.string().c_str());
+      return kExitError;
+    }
     std::string line;
     if (order) {
+      auto trim = [](std::string s) {
+        while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.pop_back();
+        std::size_t b = s.find_first_not_of(" \t");
+        return b == std::string::npos ? std::string() : s.substr(b);
+      };
       while (std::getline(order, line)) {
-        if (!line.empty() && line.back() == '\r') line.pop_back();
+        line = trim(line);
         if (line.empty() || line[0] == '#') continue;
-        exprs.emplace_back(line, (dir / (line + ".wrl")).string());
+        std::size_t eq = line.find('=');
+        if (eq == std::string::npos) exprs.emplace_back(line, (dir / (line + ".wrl")).string());
+        else exprs.emplace_back(trim(line.substr(0, eq)), (dir / trim(line.substr(eq + 1))).string());
       }
     } else {
       std::vector<std::string> files;

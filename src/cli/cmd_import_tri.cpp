@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "cli/commands.h"
@@ -33,7 +34,7 @@ std::string safeName(const std::string& s) {
 // The head as one textured IndexedFaceSet (quads and triangles, with texture indices) inside a
 // DEF'd Transform.
 std::unique_ptr<Scene> headScene(const TriHead& h, const std::vector<Vec3>& points, const std::string& texture,
-                                 const std::string& source) {
+                                 const std::string& source, const Vec3& neck, const float* rotation = nullptr) {
   auto s = std::make_unique<Scene>();
   s->header_rest = "imported from " + source;
   auto node = [&](const char* type) { return s->newNode(builtinNodeType(type)); };
@@ -90,6 +91,10 @@ std::unique_ptr<Scene> headScene(const TriHead& h, const std::vector<Vec3>& poin
   shape->set("geometry", FieldValue::ofNodes(FieldType::SFNode, {ifs}));
   Node* head = node("Transform");
   head->def_name = "Head";
+  // The head turns about the neck (clause 6.52 center).
+  head->set("center", FieldValue::ofFloats(FieldType::SFVec3f, {neck.x, neck.y, neck.z}));
+  if (rotation)
+    head->set("rotation", FieldValue::ofFloats(FieldType::SFRotation, {rotation[0], rotation[1], rotation[2], rotation[3]}));
   head->set("children", FieldValue::ofNodes(FieldType::MFNode, {shape}));
   s->root.statements.push_back({Statement::Kind::kNode, head, nullptr, nullptr});
   return s;
@@ -105,7 +110,9 @@ int runImportTri(int argc, char** argv) {
             "'iface extract --dir DIR -o head.rig' makes the rig.",
             {{"--output", "-o", true, false, "DIR", "the directory to write (created)"},
              {"--texture", "", true, false, "IMAGE", "the texture url (default: FILE.jpg/.png beside the TRI file, when "
-                                                     "present)"}});
+                                                     "present)"},
+             {"--head-rotations", "", true, false, "DEGREES", "also write head_rot_x, head_rot_y and head_rot_z: the "
+                                                              "head turned by DEGREES about the neck (rigid expressions)"}});
   if (!args.parse(argc, argv)) return kExitUsage;
   if (args.helpRequested()) return kExitOk;
   if (args.positionals().size() != 1) return args.usageError("expected one FILE.tri");
@@ -140,12 +147,25 @@ int runImportTri(int argc, char** argv) {
     }
   }
   std::string source = fs::path(in).filename().string();
+  // The neck: the middle of the bottom of the head's bounding box.
+  Vec3 lo = head->vertices.empty() ? Vec3{} : head->vertices[0], hi = lo;
+  for (const Vec3& p : head->vertices)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  Vec3 neck((lo.x + hi.x) / 2, lo.y, (lo.z + hi.z) / 2);
+  std::optional<double> degrees;
+  if (args.has("--head-rotations")) {
+    degrees = parseNumber(args.get("--head-rotations"));
+    if (!degrees) return args.usageError("--head-rotations needs a number of degrees");
+  }
   auto write = [&](const fs::path& p, const Scene& s) {
     std::string err = writeFile(p.string(), writeVrml(s));
     if (!err.empty()) std::fprintf(stderr, "iface import-tri: error: %s\n", err.c_str());
     return err.empty();
   };
-  if (!write(dir / "canonical.wrl", *headScene(*head, head->vertices, texture, source))) return kExitError;
+  if (!write(dir / "canonical.wrl", *headScene(*head, head->vertices, texture, source, neck))) return kExitError;
   std::string order;
   std::set<std::string> used;
   Progress progress("import-tri", "morphs", head->morphs.size());
@@ -158,8 +178,20 @@ int runImportTri(int argc, char** argv) {
     used.insert(name);
     std::vector<Vec3> pts = head->vertices;
     for (std::size_t k = 0; k < morph.indices.size(); ++k) pts[morph.indices[k]] = morph.positions[k];
-    if (!write(dir / (name + ".wrl"), *headScene(*head, pts, texture, source + " morph " + morph.name))) return kExitError;
+    if (!write(dir / (name + ".wrl"), *headScene(*head, pts, texture, source + " morph " + morph.name, neck)))
+      return kExitError;
     order += name + "\n";
+  }
+  if (degrees) {
+    const float angle = static_cast<float>(*degrees * 3.14159265358979 / 180.0);
+    const char* names[3] = {"head_rot_x", "head_rot_y", "head_rot_z"};
+    for (int a = 0; a < 3; ++a) {
+      float rot[4] = {a == 0 ? 1.0f : 0.0f, a == 1 ? 1.0f : 0.0f, a == 2 ? 1.0f : 0.0f, angle};
+      if (!write(dir / (std::string(names[a]) + ".wrl"),
+                 *headScene(*head, head->vertices, texture, source + " turned about the neck", neck, rot)))
+        return kExitError;
+      order += std::string(names[a]) + "\n";
+    }
   }
   std::string err = writeFile((dir / "order.txt").string(), order);
   if (!err.empty()) {

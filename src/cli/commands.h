@@ -11,6 +11,8 @@ int runPose(int argc, char** argv);
 int runImportTri(int argc, char** argv);
 int runWeights(int argc, char** argv);
 int runLive(int argc, char** argv);
+int runConvert(int argc, char** argv);
+int runBake(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runSheet(int argc, char** argv);
 }  // namespace iface::cli

@@ -23,6 +23,10 @@ const Verb kVerbs[] = {
     {"pose", iface::cli::runPose, "write the face in one pose (weights per expression)"},
     {"import-tri", iface::cli::runImportTri, "FaceGen TRI head to a canonical face and one file per morph"},
     {"weights", iface::cli::runWeights, "the composited weight timeline of a scene script (CSV or JSON)"},
+#if IFACE_HAVE_GLTF
+    {"convert", iface::cli::runConvert, "a VRML97 scene as glTF 2.0 (.glb or .gltf)"},
+    {"bake", iface::cli::runBake, "bake a rig's animation into glTF morph targets and animations"},
+#endif
     {"live", iface::cli::runLive, "drive the face from commands on stdin; one JSON line of weights per frame"},
     {"render", iface::cli::runRender, "draw a preview PNG of a VRML file or a posed rig"},
     {"sheet", iface::cli::runSheet, "a contact sheet PNG: the canonical face and every expression"},

@@ -1,0 +1,101 @@
+// Internal to exporters/gltf: the glTF model under construction (tinygltf types stay in this
+// directory's .cpp files and this private header).
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "exporters/gltf/gltf.h"
+#include "iface/geom/mesh.h"
+
+namespace iface::gltf_detail {
+
+// One exported Shape: what the rig needs to add morph targets to it.
+struct ShapeRecord {
+  const Node* shape = nullptr;
+  const Node* geometry = nullptr;  // the IndexedFaceSet (or other geometry)
+  const Node* coord = nullptr;     // its Coordinate (IndexedFaceSet only)
+  int mesh = -1;
+  std::vector<int> nodes;          // glTF nodes instancing the mesh
+  TriMesh tri;                     // as exported (the vertex split map is tri.source_coord)
+};
+
+// The glTF nodes that stand for one VRML Transform (1, or 3 when center/scaleOrientation need
+// the extra nodes of docs/gltf.md), and how to set them from a TRS.
+struct TransformRecord {
+  const Node* vrml = nullptr;
+  int outer = -1;   // translation (T + C ...) and rotation
+  int middle = -1;  // scale (and scaleOrientation) when split, else -1
+  int inner = -1;   // the un-centering node when split, else -1
+  Vec3 center;
+  Quat scale_orientation;
+  bool split = false;
+};
+
+class Builder {
+ public:
+  Builder(const GltfOptions& o, DiagnosticSink& s, GltfReport* r) : opts(o), sink(s), report(r) {}
+
+  // ---- buffers and accessors
+  int addView(const void* data, std::size_t bytes, int target = 0, std::size_t stride = 0);
+  int addAccessor(int view, int component_type, std::size_t count, int type, std::vector<double> min = {},
+                  std::vector<double> max = {}, bool normalized = false);
+  int vec3Accessor(const std::vector<Vec3>& v, int target, bool with_bounds);
+  int floatAccessor(const std::vector<float>& v, int type, bool with_bounds);
+  int indexAccessor(const std::vector<std::uint32_t>& idx, std::size_t vertex_count);
+
+  // ---- the scene
+  void exportScene(const Scene& expanded);
+  void warnNotCarried(const Node* n, const std::string& why);
+
+  // Writes the model (binary or embedded .gltf).
+  bool finish(std::string& out);
+
+  const GltfOptions& opts;
+  DiagnosticSink& sink;
+  GltfReport* report;
+  tinygltf::Model model;
+  std::vector<unsigned char> bin;
+  std::vector<ShapeRecord> shapes;
+  std::map<const Node*, TransformRecord> transforms;
+  std::map<const Node*, int> mesh_of_shape;
+  std::map<const Node*, int> material_of_appearance;
+  std::map<std::string, int> texture_of_url;
+  std::string base_dir;  // for texture urls
+  std::size_t fallback_bytes = 0;  // meshopt: the size of the uncompressed fallback buffer
+
+ private:
+  int exportNode(const Node* n, int depth);
+  void exportChildren(const FieldValue& children, std::vector<int>& out, int depth);
+  int exportTransform(const Node* n, int depth);
+  int exportShape(const Node* shape);
+  int exportMaterial(const Node* appearance, bool has_colors, bool& unlit_out);
+  int exportTexture(const Node* texture);
+  bool addTriangles(tinygltf::Primitive& prim, const TriMesh& m, bool textured);
+  bool addLines(tinygltf::Primitive& prim, const Node& geometry);
+  bool addPoints(tinygltf::Primitive& prim, const Node& geometry);
+  int exportLight(const Node* n);
+  int exportViewpoint(const Node* n);
+  void useExtension(const std::string& name, bool required = false);
+};
+
+// Compresses the primitive's base attributes and indices with Draco (KHR_draco_mesh_compression),
+// keeping vertex order (sequential encoding; checked by decoding). Defined in draco.cpp.
+bool dracoCompress(Builder& b, tinygltf::Primitive& prim, const TriMesh& m, DiagnosticSink& sink);
+
+// Re-encodes the finished model's buffer views with meshoptimizer (EXT_meshopt_compression) and
+// quantizes attributes (KHR_mesh_quantization). Defined in meshopt.cpp.
+bool meshoptCompress(Builder& b, DiagnosticSink& sink);
+
+// Keyframe reduction (reduce.cpp): indices of the frames to keep so that linear interpolation
+// between kept frames stays within `tolerance` of every frame, for `components` values per frame.
+std::vector<std::size_t> reduceLinear(const std::vector<float>& values, std::size_t frames, std::size_t components,
+                                      double tolerance);
+// The same for unit quaternions (x, y, z, w per frame) under spherical interpolation; tolerance
+// in radians.
+std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::size_t frames, double tolerance);
+
+}  // namespace iface::gltf_detail

@@ -1,0 +1,98 @@
+// Keyframe reduction: fewer keys, the same curve within a tolerance at every sampled frame.
+#include <algorithm>
+#include <cmath>
+
+#include "exporters/gltf/builder.h"
+
+namespace iface::gltf_detail {
+
+// Greedy, from each kept key as far as a straight line can reach: the line from the kept value
+// v_i to a candidate end v_c stays within `tolerance` of every sample between them exactly when
+// its slope lies inside every sample's interval [(v_f - tol - v_i)/(f - i), (v_f + tol - v_i)/(f - i)]
+// (frames are evenly spaced), so each frame is looked at once per component: O(frames x components).
+std::vector<std::size_t> reduceLinear(const std::vector<float>& values, std::size_t frames, std::size_t comps,
+                                      double tolerance) {
+  std::vector<std::size_t> keep;
+  if (frames == 0) return keep;
+  keep.push_back(0);
+  std::vector<double> lo(comps), hi(comps);
+  std::size_t i = 0;
+  while (i + 1 < frames) {
+    std::fill(lo.begin(), lo.end(), -1e300);
+    std::fill(hi.begin(), hi.end(), 1e300);
+    std::size_t best = i + 1;
+    for (std::size_t c = i + 1; c < frames; ++c) {
+      double span = static_cast<double>(c - i);
+      bool end_ok = true;
+      for (std::size_t k = 0; k < comps && end_ok; ++k) {
+        double slope = (static_cast<double>(values[c * comps + k]) - values[i * comps + k]) / span;
+        // A little slack for rounding: the check is exact in real numbers.
+        end_ok = slope >= lo[k] - 1e-12 && slope <= hi[k] + 1e-12;
+      }
+      if (end_ok) best = c;
+      bool open = true;
+      for (std::size_t k = 0; k < comps; ++k) {
+        double v0 = values[i * comps + k], vc = values[c * comps + k];
+        lo[k] = std::max(lo[k], (vc - tolerance - v0) / span);
+        hi[k] = std::min(hi[k], (vc + tolerance - v0) / span);
+        if (lo[k] > hi[k]) open = false;
+      }
+      if (!open) break;
+    }
+    keep.push_back(best);
+    i = best;
+  }
+  return keep;
+}
+
+namespace {
+struct Q {
+  double x, y, z, w;
+};
+Q at(const std::vector<float>& q, std::size_t f) { return {q[4 * f], q[4 * f + 1], q[4 * f + 2], q[4 * f + 3]}; }
+double dotq(const Q& a, const Q& b) { return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w; }
+// Spherical linear interpolation (what glTF LINEAR means for rotations).
+Q slerp(const Q& a, Q b, double u) {
+  double d = dotq(a, b);
+  if (d < 0) {
+    d = -d;
+    b = {-b.x, -b.y, -b.z, -b.w};
+  }
+  double wa, wb;
+  if (d > 0.9999995) {
+    wa = 1 - u;
+    wb = u;
+  } else {
+    double th = std::acos(std::min(1.0, d));
+    wa = std::sin((1 - u) * th) / std::sin(th);
+    wb = std::sin(u * th) / std::sin(th);
+  }
+  Q r{wa * a.x + wb * b.x, wa * a.y + wb * b.y, wa * a.z + wb * b.z, wa * a.w + wb * b.w};
+  double l = std::sqrt(dotq(r, r));
+  return {r.x / l, r.y / l, r.z / l, r.w / l};
+}
+double angleBetween(const Q& a, const Q& b) { return 2 * std::acos(std::min(1.0, std::fabs(dotq(a, b)))); }
+}  // namespace
+
+std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::size_t frames, double tolerance) {
+  std::vector<std::size_t> keep;
+  if (frames == 0) return keep;
+  keep.push_back(0);
+  std::size_t i = 0;
+  while (i + 1 < frames) {
+    std::size_t best = i + 1;
+    for (std::size_t c = i + 2; c < frames; ++c) {
+      Q a = at(quats, i), b = at(quats, c);
+      bool ok = true;
+      for (std::size_t f = i + 1; f < c && ok; ++f)
+        ok = angleBetween(slerp(a, b, static_cast<double>(f - i) / static_cast<double>(c - i)), at(quats, f)) <= tolerance;
+      if (!ok) break;
+      best = c;
+    }
+    keep.push_back(best);
+    i = best;
+  }
+  return keep;
+}
+
+}  // namespace iface::gltf_detail

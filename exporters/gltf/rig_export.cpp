@@ -1,0 +1,289 @@
+// Animated faces to glTF: each expression of the rig becomes a morph target (the paper's
+// "vertex offsets and indices" map onto glTF's sparse accessors), the composited weight timeline
+// a `weights` channel, and rigid changes node rotation/translation/scale channels.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+#include "exporters/gltf/builder.h"
+#include "iface/rig/keys.h"
+#include "iface/rig/normals.h"
+
+namespace iface::gltf_detail {
+
+namespace {
+
+// Smallest normal change kept in a NORMAL target (normals are unit vectors). Unit: 1.
+constexpr float kNormalEpsilon = 1e-6f;
+
+std::vector<double> bounds(const std::vector<Vec3>& v, bool max) {
+  Vec3 b = v.empty() ? Vec3{} : v[0];
+  for (const Vec3& p : v)
+    for (int k = 0; k < 3; ++k) b[k] = max ? std::max(b[k], p[k]) : std::min(b[k], p[k]);
+  return {b.x, b.y, b.z};
+}
+
+// A morph target accessor: all zeros (no data), sparse (indices + values) or dense, whichever
+// is smallest (glTF 2.0 section 3.6.2.3 sparse accessors).
+int targetAccessor(Builder& b, const std::vector<Vec3>& delta, bool with_bounds, bool& sparse_out) {
+  sparse_out = false;
+  std::vector<std::uint32_t> nz;
+  for (std::size_t i = 0; i < delta.size(); ++i)
+    if (!(delta[i] == Vec3{})) nz.push_back(static_cast<std::uint32_t>(i));
+  std::vector<double> lo, hi;
+  if (with_bounds) {
+    lo = bounds(delta, false);
+    hi = bounds(delta, true);
+  }
+  if (nz.empty()) {
+    // No bufferView and no sparse: the accessor is all zeros.
+    if (with_bounds) lo = hi = {0, 0, 0};
+    return b.addAccessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, delta.size(), TINYGLTF_TYPE_VEC3, lo, hi);
+  }
+  bool short_idx = delta.size() <= 65535;
+  std::size_t sparse_bytes = nz.size() * ((short_idx ? 2 : 4) + 12);
+  // Meshopt compresses whole buffer views; sparse views would compress poorly: keep dense there.
+  if (sparse_bytes < delta.size() * 12 && !b.opts.meshopt) {
+    std::vector<Vec3> values;
+    values.reserve(nz.size());
+    for (std::uint32_t i : nz) values.push_back(delta[i]);
+    int idx_view;
+    if (short_idx) {
+      std::vector<std::uint16_t> s(nz.begin(), nz.end());
+      idx_view = b.addView(s.data(), s.size() * 2);
+    } else {
+      idx_view = b.addView(nz.data(), nz.size() * 4);
+    }
+    int val_view = b.addView(values.data(), values.size() * sizeof(Vec3));
+    if (with_bounds) {
+      // The bounds are over the whole accessor, zeros included.
+      for (int k = 0; k < 3; ++k) {
+        lo[static_cast<std::size_t>(k)] = std::min(lo[static_cast<std::size_t>(k)], 0.0);
+        hi[static_cast<std::size_t>(k)] = std::max(hi[static_cast<std::size_t>(k)], 0.0);
+      }
+    }
+    int a = b.addAccessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, delta.size(), TINYGLTF_TYPE_VEC3, lo, hi);
+    auto& acc = b.model.accessors[static_cast<std::size_t>(a)];
+    acc.sparse.isSparse = true;
+    acc.sparse.count = static_cast<int>(nz.size());
+    acc.sparse.indices.bufferView = idx_view;
+    acc.sparse.indices.byteOffset = 0;
+    acc.sparse.indices.componentType = short_idx ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    acc.sparse.values.bufferView = val_view;
+    acc.sparse.values.byteOffset = 0;
+    sparse_out = true;
+    return a;
+  }
+  int view = b.addView(delta.data(), delta.size() * sizeof(Vec3), TINYGLTF_TARGET_ARRAY_BUFFER);
+  return b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, delta.size(), TINYGLTF_TYPE_VEC3, lo, hi);
+}
+
+// Overwrites an accessor's dense float data in the buffer (same size).
+void overwrite(Builder& b, int accessor, const std::vector<Vec3>& v) {
+  const auto& acc = b.model.accessors[static_cast<std::size_t>(accessor)];
+  const auto& view = b.model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
+  std::memcpy(b.bin.data() + view.byteOffset + acc.byteOffset, v.data(), v.size() * sizeof(Vec3));
+}
+
+int timesAccessor(Builder& b, const std::vector<float>& t) {
+  int view = b.addView(t.data(), t.size() * 4);
+  return b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, t.size(), TINYGLTF_TYPE_SCALAR, {t.front()}, {t.back()});
+}
+
+void addChannel(tinygltf::Animation& anim, int input, int output, int node, const char* path) {
+  tinygltf::AnimationSampler s;
+  s.input = input;
+  s.output = output;
+  s.interpolation = "LINEAR";
+  anim.samplers.push_back(s);
+  tinygltf::AnimationChannel c;
+  c.sampler = static_cast<int>(anim.samplers.size() - 1);
+  c.target_node = node;
+  c.target_path = path;
+  anim.channels.push_back(c);
+}
+
+}  // namespace
+
+}  // namespace iface::gltf_detail
+
+namespace iface {
+
+using namespace gltf_detail;
+
+bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOptions& opts, std::string& out,
+               GltfReport* report, DiagnosticSink& sink) {
+  Builder b(opts, sink, report);
+  const Scene& canon = rig.canonicalScene();
+  b.exportScene(canon);
+  NodeKeys keys = computeNodeKeys(canon);
+  const std::size_t ne = rig.expressions().size();
+
+  // The rig's point meshes by their Coordinate node, and each expression's offsets per mesh.
+  std::unordered_map<const Node*, std::uint32_t> mesh_of_coord;
+  for (std::uint32_t m = 0; m < rig.meshes().size(); ++m) {
+    if (rig.meshes()[m].is_normal) continue;
+    auto it = keys.by_key.find(rig.meshes()[m].key);
+    if (it != keys.by_key.end()) mesh_of_coord[it->second] = m;
+  }
+  std::vector<std::vector<const MeshDelta*>> delta_of(ne, std::vector<const MeshDelta*>(rig.meshes().size(), nullptr));
+  for (std::size_t e = 0; e < ne; ++e)
+    for (const MeshDelta& md : rig.expressions()[e].meshes) delta_of[e][md.mesh] = &md;
+
+  // Morph targets on every exported mesh whose points the rig moves (docs/gltf.md).
+  std::vector<int> morph_nodes;
+  for (ShapeRecord& rec : b.shapes) {
+    if (!rec.coord) continue;
+    auto mi = mesh_of_coord.find(rec.coord);
+    if (mi == mesh_of_coord.end()) continue;
+    std::uint32_t m = mi->second;
+    bool moved = false;
+    for (std::size_t e = 0; e < ne; ++e) moved = moved || delta_of[e][m];
+    if (!moved) continue;
+    const std::vector<Vec3>& base_pts = rig.meshes()[m].points;
+    const TriMesh& tri = rec.tri;
+    tinygltf::Primitive& prim = b.model.meshes[static_cast<std::size_t>(rec.mesh)].primitives[0];
+    // Base normals by the same computation as the posed ones (OpenMesh), so that unmoved vertices
+    // get exactly zero normal deltas.
+    std::vector<Vec3> base_n = posedVertexNormals(*rec.geometry, tri, base_pts);
+    if (!opts.draco) overwrite(b, prim.attributes.at("NORMAL"), base_n);
+    tinygltf::Value::Array names;
+    for (std::size_t e = 0; e < ne; ++e) {
+      std::vector<Vec3> dpos(tri.positions.size()), dnrm(tri.positions.size());
+      if (const MeshDelta* md = delta_of[e][m]) {
+        std::vector<Vec3> offset_of(base_pts.size());
+        std::vector<Vec3> pts = base_pts;
+        for (std::size_t k = 0; k < md->indices.size(); ++k) {
+          offset_of[md->indices[k]] = md->offsets[k];
+          pts[md->indices[k]] += md->offsets[k];
+        }
+        for (std::size_t v = 0; v < tri.positions.size(); ++v)
+          if (tri.source_coord[v] < offset_of.size()) dpos[v] = offset_of[tri.source_coord[v]];
+        std::vector<Vec3> posed_n = posedVertexNormals(*rec.geometry, tri, pts);
+        for (std::size_t v = 0; v < dnrm.size(); ++v) {
+          Vec3 d = posed_n[v] - base_n[v];
+          if (std::fabs(d.x) > kNormalEpsilon || std::fabs(d.y) > kNormalEpsilon || std::fabs(d.z) > kNormalEpsilon) dnrm[v] = d;
+        }
+      }
+      bool sp = false, sn = false;
+      std::map<std::string, int> target;
+      target["POSITION"] = targetAccessor(b, dpos, true, sp);
+      target["NORMAL"] = targetAccessor(b, dnrm, false, sn);
+      prim.targets.push_back(target);
+      names.push_back(tinygltf::Value(rig.expressionNames()[e]));
+      if (report) {
+        ++report->morph_targets;
+        report->sparse_targets += sp ? 1 : 0;
+      }
+    }
+    tinygltf::Mesh& mesh = b.model.meshes[static_cast<std::size_t>(rec.mesh)];
+    tinygltf::Value::Object extras;
+    extras["targetNames"] = tinygltf::Value(names);
+    mesh.extras = tinygltf::Value(extras);
+    mesh.weights.assign(ne, 0.0);
+    morph_nodes.insert(morph_nodes.end(), rec.nodes.begin(), rec.nodes.end());
+  }
+
+  if (tl && tl->frames > 0 && tl->names.size() == ne) {
+    tinygltf::Animation anim;
+    anim.name = "InterFace";
+    const std::size_t frames = tl->frames;
+    if (report) report->frames = frames;
+    std::vector<float> all_times(frames);
+    for (std::size_t f = 0; f < frames; ++f) all_times[f] = static_cast<float>(tl->time(f));
+    auto keep = [&](const std::vector<std::size_t>& idx, std::vector<float>& times) {
+      times.clear();
+      for (std::size_t i : idx) times.push_back(all_times[i]);
+    };
+    // The weights channel: one output shared by every node whose mesh has the targets.
+    if (!morph_nodes.empty()) {
+      std::vector<std::size_t> kept = reduceLinear(tl->weights, frames, ne, opts.weight_tolerance);
+      std::vector<float> times, values;
+      keep(kept, times);
+      for (std::size_t i : kept) values.insert(values.end(), tl->weights.begin() + static_cast<std::ptrdiff_t>(i * ne),
+                                               tl->weights.begin() + static_cast<std::ptrdiff_t>((i + 1) * ne));
+      int input = timesAccessor(b, times);
+      int view = b.addView(values.data(), values.size() * 4);
+      int output = b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, values.size(), TINYGLTF_TYPE_SCALAR);
+      for (int node : morph_nodes) addChannel(anim, input, output, node, "weights");
+      if (report) {
+        report->keys_before = frames;
+        report->keys_after = kept.size();
+      }
+    }
+    // Rigid changes: the posed transforms, frame by frame, on the glTF nodes of each Transform.
+    std::vector<bool> animated(rig.transforms().size(), false);
+    for (const Expression& ex : rig.expressions())
+      for (const RigidDelta& r : ex.rigid) animated[r.transform] = true;
+    // The unit of the translation tolerance: the face's size (its largest mesh diagonal).
+    double face_size = 0;
+    for (const RigMesh& m : rig.meshes())
+      if (!m.is_normal) face_size = std::max<double>(face_size, m.diagonal);
+    if (face_size <= 0) face_size = 1;
+    PosedRig posed;
+    std::vector<std::vector<float>> tr(rig.transforms().size()), rot(rig.transforms().size()), sc(rig.transforms().size());
+    for (std::size_t f = 0; f < frames; ++f) {
+      rig.pose(tl->frame(f), posed);
+      for (std::size_t t = 0; t < rig.transforms().size(); ++t) {
+        if (!animated[t]) continue;
+        const RigTransform& p = posed.transforms[t];
+        auto node = keys.by_key.find(p.key);
+        if (node == keys.by_key.end()) continue;
+        auto rec = b.transforms.find(node->second);
+        if (rec == b.transforms.end()) continue;
+        Vec3 T;
+        Quat R;
+        if (!rec->second.split) {
+          T = p.translation + p.center - p.rotation.rotate(mul(p.scale, p.center));
+          R = p.rotation;
+        } else {
+          T = p.translation + p.center;
+          R = p.rotation * p.scale_orientation;
+        }
+        R = R.normalized();
+        if (!rot[t].empty()) {
+          // Keep consecutive quaternions in the same hemisphere so interpolation takes the short way.
+          std::size_t k = rot[t].size() - 4;
+          double d = rot[t][k] * R.x + rot[t][k + 1] * R.y + rot[t][k + 2] * R.z + rot[t][k + 3] * R.w;
+          if (d < 0) R = {-R.w, -R.x, -R.y, -R.z};
+        }
+        tr[t].insert(tr[t].end(), {T.x, T.y, T.z});
+        rot[t].insert(rot[t].end(), {static_cast<float>(R.x), static_cast<float>(R.y), static_cast<float>(R.z),
+                                     static_cast<float>(R.w)});
+        sc[t].insert(sc[t].end(), {p.scale.x, p.scale.y, p.scale.z});
+      }
+    }
+    for (std::size_t t = 0; t < rig.transforms().size(); ++t) {
+      if (!animated[t] || tr[t].empty()) continue;
+      auto rec = b.transforms.find(keys.by_key.at(rig.transforms()[t].key));
+      const TransformRecord& r = rec->second;
+      auto emit = [&](const std::vector<float>& v, std::size_t comps, const std::vector<std::size_t>& kept, int node,
+                      const char* path) {
+        std::vector<float> times, values;
+        keep(kept, times);
+        for (std::size_t i : kept)
+          values.insert(values.end(), v.begin() + static_cast<std::ptrdiff_t>(i * comps),
+                        v.begin() + static_cast<std::ptrdiff_t>((i + 1) * comps));
+        int input = timesAccessor(b, times);
+        int view = b.addView(values.data(), values.size() * 4);
+        int output = b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, kept.size(),
+                                   comps == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3);
+        addChannel(anim, input, output, node, path);
+      };
+      emit(tr[t], 3, reduceLinear(tr[t], frames, 3, opts.translation_tolerance * face_size), r.outer, "translation");
+      emit(rot[t], 4, reduceRotations(rot[t], frames, opts.rotation_tolerance), r.outer, "rotation");
+      emit(sc[t], 3, reduceLinear(sc[t], frames, 3, opts.scale_tolerance), r.split ? r.middle : r.outer, "scale");
+    }
+    if (!anim.channels.empty()) {
+      if (report) {
+        ++report->animations;
+        report->channels = anim.channels.size();
+      }
+      b.model.animations.push_back(anim);
+    }
+  }
+  return b.finish(out);
+}
+
+}  // namespace iface

@@ -1,0 +1,718 @@
+// VRML97 scenes to glTF 2.0: nodes, meshes, materials, textures, lights and cameras.
+// The mapping rules are in docs/gltf.md.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "exporters/gltf/builder.h"
+#include "iface/base/file_io.h"
+#include "iface/geom/flatten.h"
+#include "iface/render/image.h"
+#include "iface/scene/expand.h"
+#include "parsers/vrml97/urls.h"
+
+namespace iface::gltf_detail {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+Vec3 v3(const FieldValue& v) { return {v.floats()[0], v.floats()[1], v.floats()[2]}; }
+Quat q4(const FieldValue& v) {
+  const auto& f = v.floats();
+  return Quat::fromAxisAngle(f[0], f[1], f[2], f[3]);
+}
+std::vector<double> dvec(const Vec3& v) { return {v.x, v.y, v.z}; }
+std::vector<double> dquat(const Quat& q0) {
+  Quat q = q0.normalized();
+  return {q.x, q.y, q.z, q.w};  // glTF order: x, y, z, w
+}
+bool isIdentity(const Quat& q) { return std::fabs(std::fabs(q.w) - 1.0) < 1e-12; }
+
+}  // namespace
+
+// ---------------------------------------------------------------- buffers
+
+int Builder::addView(const void* data, std::size_t bytes, int target, std::size_t stride) {
+  while (bin.size() % 4) bin.push_back(0);  // glTF: accessor data 4-byte aligned
+  tinygltf::BufferView v;
+  v.buffer = 0;
+  v.byteOffset = bin.size();
+  v.byteLength = bytes;
+  v.target = target;
+  v.byteStride = stride;
+  const auto* p = static_cast<const unsigned char*>(data);
+  bin.insert(bin.end(), p, p + bytes);
+  model.bufferViews.push_back(v);
+  return static_cast<int>(model.bufferViews.size() - 1);
+}
+
+int Builder::addAccessor(int view, int component_type, std::size_t count, int type, std::vector<double> min,
+                         std::vector<double> max, bool normalized) {
+  tinygltf::Accessor a;
+  a.bufferView = view;
+  a.componentType = component_type;
+  a.count = count;
+  a.type = type;
+  a.minValues = std::move(min);
+  a.maxValues = std::move(max);
+  a.normalized = normalized;
+  model.accessors.push_back(a);
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+int Builder::vec3Accessor(const std::vector<Vec3>& v, int target, bool with_bounds) {
+  std::vector<double> lo, hi;
+  if (with_bounds && !v.empty()) {
+    Vec3 a = v[0], b = v[0];
+    for (const Vec3& p : v)
+      for (int k = 0; k < 3; ++k) {
+        a[k] = std::min(a[k], p[k]);
+        b[k] = std::max(b[k], p[k]);
+      }
+    lo = dvec(a);
+    hi = dvec(b);
+  }
+  int view = addView(v.data(), v.size() * sizeof(Vec3), target);
+  return addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, v.size(), TINYGLTF_TYPE_VEC3, lo, hi);
+}
+
+int Builder::floatAccessor(const std::vector<float>& v, int type, bool with_bounds) {
+  int comps = type == TINYGLTF_TYPE_SCALAR ? 1 : type == TINYGLTF_TYPE_VEC2 ? 2 : type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+  std::size_t count = v.size() / static_cast<std::size_t>(comps);
+  std::vector<double> lo, hi;
+  if (with_bounds && count) {
+    lo.assign(static_cast<std::size_t>(comps), 1e300);
+    hi.assign(static_cast<std::size_t>(comps), -1e300);
+    for (std::size_t i = 0; i < count; ++i)
+      for (int k = 0; k < comps; ++k) {
+        double x = v[i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(k)];
+        lo[static_cast<std::size_t>(k)] = std::min(lo[static_cast<std::size_t>(k)], x);
+        hi[static_cast<std::size_t>(k)] = std::max(hi[static_cast<std::size_t>(k)], x);
+      }
+  }
+  int view = addView(v.data(), v.size() * 4);
+  return addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, count, type, lo, hi);
+}
+
+int Builder::indexAccessor(const std::vector<std::uint32_t>& idx, std::size_t vertex_count) {
+  if (vertex_count <= 65535) {
+    std::vector<std::uint16_t> s(idx.begin(), idx.end());
+    int view = addView(s.data(), s.size() * 2, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    return addAccessor(view, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, s.size(), TINYGLTF_TYPE_SCALAR);
+  }
+  int view = addView(idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  return addAccessor(view, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, idx.size(), TINYGLTF_TYPE_SCALAR);
+}
+
+void Builder::useExtension(const std::string& name, bool required) {
+  if (std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), name) == model.extensionsUsed.end())
+    model.extensionsUsed.push_back(name);
+  if (required &&
+      std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), name) == model.extensionsRequired.end())
+    model.extensionsRequired.push_back(name);
+}
+
+void Builder::warnNotCarried(const Node* n, const std::string& why) {
+  std::string label = n->type->name + (n->def_name.empty() ? "" : " '" + n->def_name + "'");
+  sink.warning(n->loc, label + " is not carried into glTF: " + why);
+  if (report) ++report->not_carried[n->type->name];
+}
+
+// ---------------------------------------------------------------- materials and textures
+
+// Material (clause 6.29) to metallic-roughness (docs/gltf.md): base colour = diffuseColor, alpha =
+// 1 - transparency, metallic 0, roughness from shininess through the Blinn-Phong exponent
+// n = 128 * shininess and the GGX roughness sqrt(sqrt(2 / (n + 2))), emissive = emissiveColor.
+int Builder::exportMaterial(const Node* app, bool has_colors, bool& unlit) {
+  unlit = false;
+  auto it = material_of_appearance.find(app);
+  if (it != material_of_appearance.end() && !has_colors) return it->second;
+  tinygltf::Material m;
+  const Node* mat = app ? app->child("material") : nullptr;
+  if (!mat) {
+    // No Material: VRML draws it unlit (clause 6.5: lighting off), in the texture or vertex colours, else white.
+    unlit = true;
+    m.name = "unlit";
+    m.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};
+    m.pbrMetallicRoughness.metallicFactor = 0;
+    m.pbrMetallicRoughness.roughnessFactor = 1;
+    m.extensions["KHR_materials_unlit"] = tinygltf::Value(tinygltf::Value::Object());
+    useExtension("KHR_materials_unlit");
+  } else {
+    m.name = mat->def_name;
+    Vec3 d = v3(mat->value("diffuseColor"));
+    float transparency = mat->value("transparency").asFloat();
+    // Colour nodes replace the diffuse colour (clause 6.23): the factor becomes white.
+    if (has_colors) d = Vec3(1, 1, 1);
+    m.pbrMetallicRoughness.baseColorFactor = {d.x, d.y, d.z, 1.0 - transparency};
+    m.pbrMetallicRoughness.metallicFactor = 0;
+    double n = 128.0 * mat->value("shininess").asFloat();
+    m.pbrMetallicRoughness.roughnessFactor = std::clamp(std::sqrt(std::sqrt(2.0 / (n + 2.0))), 0.0, 1.0);
+    Vec3 e = v3(mat->value("emissiveColor"));
+    m.emissiveFactor = {e.x, e.y, e.z};
+    if (transparency > 0) m.alphaMode = "BLEND";
+  }
+  if (app) {
+    if (const Node* tex = app->child("texture")) {
+      int t = exportTexture(tex);
+      if (t >= 0) {
+        m.pbrMetallicRoughness.baseColorTexture.index = t;
+        if (const Node* tt = app->child("textureTransform")) {
+          // Clause 6.53: Tc' = -C * S * R * C * T * Tc in (s, t); glTF's v runs down (v = 1 - t),
+          // so the matrix is conjugated by that flip, then split into offset, rotation and scale.
+          const auto& c = tt->value("center").floats();
+          const auto& s = tt->value("scale").floats();
+          const auto& tr = tt->value("translation").floats();
+          double r = tt->value("rotation").asFloat();
+          // M = T(-c) S R T(c) T(t), as a 2x3 affine [a b tx; d e ty].
+          double cr = std::cos(r), sr = std::sin(r);
+          double a = s[0] * cr, b = -s[0] * sr, dd = s[1] * sr, ee = s[1] * cr;
+          double ox = c[0] + tr[0], oy = c[1] + tr[1];
+          double tx = a * ox + b * oy - c[0], ty = dd * ox + ee * oy - c[1];
+          // Conjugate by F(u, v) = (u, 1 - v), F = [[1,0,0],[0,-1,1],[0,0,1]]: G = F M F.
+          double ga = a, gb = -b, gd = -dd, ge = ee;
+          double gtx = b + tx, gty = 1 - ee - ty;
+          // KHR_texture_transform: G = T(offset) R(rot) S(scale), R = [[cos, -sin], [sin, cos]].
+          double sx = std::sqrt(ga * ga + gd * gd);
+          double det = ga * ge - gb * gd;
+          double sy = (det < 0 ? -1.0 : 1.0) * std::sqrt(gb * gb + ge * ge);
+          double rot = std::atan2(gd, ga);
+          bool representable = std::fabs(ga * gb + gd * ge) < 1e-6 * std::max(1.0, sx * std::fabs(sy));
+          if (!representable)
+            sink.warning(tt->loc, "TextureTransform with a non-uniform scale and a rotation has no exact "
+                                  "KHR_texture_transform; it is approximated by its rotation and axis scales");
+          tinygltf::Value::Object ext;
+          ext["offset"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(gtx), tinygltf::Value(gty)});
+          ext["rotation"] = tinygltf::Value(rot);
+          ext["scale"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(sx), tinygltf::Value(sy)});
+          m.pbrMetallicRoughness.baseColorTexture.extensions["KHR_texture_transform"] = tinygltf::Value(ext);
+          useExtension("KHR_texture_transform");
+        }
+      }
+    }
+  }
+  model.materials.push_back(m);
+  int idx = static_cast<int>(model.materials.size() - 1);
+  if (report) ++report->materials;
+  if (!has_colors) material_of_appearance[app] = idx;
+  return idx;
+}
+
+int Builder::exportTexture(const Node* tex) {
+  const std::string& t = tex->type->name;
+  std::string bytes, mime, key;
+  if (t == "ImageTexture") {
+    const auto& urls = tex->value("url").strings();
+    for (const std::string& u : urls) {
+      UrlTarget target = classifyUrl(u, base_dir);
+      if (target.kind != UrlTarget::Kind::kLocal) continue;
+      auto cached = texture_of_url.find(target.path);
+      if (cached != texture_of_url.end()) return cached->second;
+      Result<std::string> data = readFile(target.path);
+      if (!data.ok()) continue;
+      key = target.path;
+      std::string lower = target.path;
+      std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+      bool png = data->size() > 8 && data->compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+      bool jpg = data->size() > 3 && static_cast<unsigned char>((*data)[0]) == 0xFF &&
+                 static_cast<unsigned char>((*data)[1]) == 0xD8;
+      if (png || jpg) {
+        bytes = std::move(*data);
+        mime = png ? "image/png" : "image/jpeg";
+      } else {
+        // glTF images are PNG or JPEG: other formats are decoded and written as PNG.
+        Result<DecodedImage> img = decodeImage(*data);
+        if (!img.ok()) {
+          sink.warning(tex->loc, "ImageTexture '" + u + "' cannot be decoded (" + img.error() + "); not carried");
+          return -1;
+        }
+        bytes = img->image.encodePng();
+        mime = "image/png";
+      }
+      break;
+    }
+    if (bytes.empty()) {
+      sink.warning(tex->loc, "ImageTexture: no local image found for its url; the texture is not carried");
+      if (report) ++report->not_carried["ImageTexture"];
+      return -1;
+    }
+  } else if (t == "PixelTexture") {
+    const auto& px = tex->value("image").ints();
+    int w = px[0], h = px[1], comps = px[2];
+    if (w <= 0 || h <= 0 || comps <= 0 || px.size() < 3 + static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
+      return -1;
+    // SFImage rows run bottom to top (clause 5.5); PNG rows top to bottom.
+    Image img(w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        auto v = static_cast<std::uint32_t>(px[3 + static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)]);
+        Rgba c;
+        switch (comps) {
+          case 1: c = {std::uint8_t(v), std::uint8_t(v), std::uint8_t(v), 255}; break;
+          case 2: c = {std::uint8_t(v >> 8), std::uint8_t(v >> 8), std::uint8_t(v >> 8), std::uint8_t(v)}; break;
+          case 3: c = {std::uint8_t(v >> 16), std::uint8_t(v >> 8), std::uint8_t(v), 255}; break;
+          default: c = {std::uint8_t(v >> 24), std::uint8_t(v >> 16), std::uint8_t(v >> 8), std::uint8_t(v)}; break;
+        }
+        img.set(x, h - 1 - y, c);
+      }
+    bytes = img.encodePng();
+    mime = "image/png";
+  } else {
+    warnNotCarried(tex, "only ImageTexture and PixelTexture become glTF textures");
+    return -1;
+  }
+  tinygltf::Image image;
+  image.mimeType = mime;
+  image.bufferView = addView(bytes.data(), bytes.size());
+  model.images.push_back(image);
+  tinygltf::Sampler sampler;
+  sampler.wrapS = tex->value("repeatS").asBool() ? TINYGLTF_TEXTURE_WRAP_REPEAT : TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+  sampler.wrapT = tex->value("repeatT").asBool() ? TINYGLTF_TEXTURE_WRAP_REPEAT : TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+  sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+  sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+  model.samplers.push_back(sampler);
+  tinygltf::Texture texture;
+  texture.source = static_cast<int>(model.images.size() - 1);
+  texture.sampler = static_cast<int>(model.samplers.size() - 1);
+  model.textures.push_back(texture);
+  int idx = static_cast<int>(model.textures.size() - 1);
+  if (report) ++report->textures;
+  if (!key.empty()) texture_of_url[key] = idx;
+  return idx;
+}
+
+// ---------------------------------------------------------------- geometry
+
+bool Builder::addTriangles(tinygltf::Primitive& prim, const TriMesh& m, bool textured) {
+  if (m.indices.empty()) return false;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = vec3Accessor(m.positions, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  prim.attributes["NORMAL"] = vec3Accessor(m.normals, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  if (!m.texcoords.empty() && (textured || m.explicit_texcoords)) {
+    // VRML's t runs up from the bottom of the image; glTF's v runs down from the top.
+    std::vector<float> uv;
+    uv.reserve(m.texcoords.size() * 2);
+    for (const auto& st : m.texcoords) uv.insert(uv.end(), {st[0], 1.0f - st[1]});
+    int view = addView(uv.data(), uv.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER);
+    prim.attributes["TEXCOORD_0"] = addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, m.texcoords.size(), TINYGLTF_TYPE_VEC2);
+  }
+  if (!m.colors.empty()) prim.attributes["COLOR_0"] = vec3Accessor(m.colors, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  prim.indices = indexAccessor(m.indices, m.positions.size());
+  return true;
+}
+
+namespace {
+std::vector<Vec3> points3(const Node* coord) {
+  std::vector<Vec3> out;
+  if (!coord) return out;
+  const auto& f = coord->value("point").floats();
+  for (std::size_t i = 0; i + 2 < f.size(); i += 3) out.push_back({f[i], f[i + 1], f[i + 2]});
+  return out;
+}
+}  // namespace
+
+// IndexedLineSet (clause 6.24): each polyline becomes line segments between its points.
+bool Builder::addLines(tinygltf::Primitive& prim, const Node& g) {
+  std::vector<Vec3> pts = points3(g.child("coord"));
+  const auto& ci = g.value("coordIndex").ints();
+  std::vector<std::uint32_t> idx;
+  std::int32_t prev = -1;
+  for (std::int32_t i : ci) {
+    if (i < 0 || static_cast<std::size_t>(i) >= pts.size()) {
+      prev = -1;
+      continue;
+    }
+    if (prev >= 0) idx.insert(idx.end(), {static_cast<std::uint32_t>(prev), static_cast<std::uint32_t>(i)});
+    prev = i;
+  }
+  if (idx.empty() || pts.empty()) return false;
+  prim.mode = TINYGLTF_MODE_LINE;
+  prim.attributes["POSITION"] = vec3Accessor(pts, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  if (const Node* color = g.child("color"))
+    if (g.value("colorPerVertex").asBool() && g.value("colorIndex").ints().empty()) {
+      std::vector<Vec3> c = points3(nullptr);
+      const auto& f = color->value("color").floats();
+      for (std::size_t i = 0; i + 2 < f.size(); i += 3) c.push_back({f[i], f[i + 1], f[i + 2]});
+      if (c.size() == pts.size()) prim.attributes["COLOR_0"] = vec3Accessor(c, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    }
+  prim.indices = indexAccessor(idx, pts.size());
+  return true;
+}
+
+bool Builder::addPoints(tinygltf::Primitive& prim, const Node& g) {
+  std::vector<Vec3> pts = points3(g.child("coord"));
+  if (pts.empty()) return false;
+  prim.mode = TINYGLTF_MODE_POINTS;
+  prim.attributes["POSITION"] = vec3Accessor(pts, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  if (const Node* color = g.child("color")) {
+    std::vector<Vec3> c;
+    const auto& f = color->value("color").floats();
+    for (std::size_t i = 0; i + 2 < f.size(); i += 3) c.push_back({f[i], f[i + 1], f[i + 2]});
+    if (c.size() == pts.size()) prim.attributes["COLOR_0"] = vec3Accessor(c, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  }
+  return true;
+}
+
+int Builder::exportShape(const Node* shape) {
+  auto cached = mesh_of_shape.find(shape);
+  if (cached != mesh_of_shape.end()) return cached->second;
+  const Node* g = shape->child("geometry");
+  if (!g) return -1;
+  const Node* app = shape->child("appearance");
+  bool textured = app && app->child("texture");
+  tinygltf::Primitive prim;
+  ShapeRecord rec;
+  rec.shape = shape;
+  rec.geometry = g;
+  const std::string& t = g->type->name;
+  bool has_colors = false;
+  if (!g->type->builtin) {
+    warnNotCarried(g, "an unexpanded PROTO instance has no known geometry");
+    return -1;
+  }
+  if (t == "IndexedLineSet") {
+    if (!addLines(prim, *g)) return -1;
+    has_colors = prim.attributes.count("COLOR_0") != 0;
+  } else if (t == "PointSet") {
+    if (!addPoints(prim, *g)) return -1;
+    has_colors = prim.attributes.count("COLOR_0") != 0;
+  } else if (t == "Text") {
+    warnNotCarried(g, "glTF has no text; convert the text to geometry first");
+    return -1;
+  } else {
+    MeshOptions mo;
+    mo.segments = opts.segments;
+    if (!buildGeometry(*g, rec.tri, sink, mo)) {
+      warnNotCarried(g, "not a geometry node glTF can hold");
+      return -1;
+    }
+    if (rec.tri.indices.empty()) return -1;
+    if (t == "IndexedFaceSet") rec.coord = g->child("coord");
+    if (!addTriangles(prim, rec.tri, textured)) return -1;
+    has_colors = !rec.tri.colors.empty();
+    if (opts.draco && !dracoCompress(*this, prim, rec.tri, sink)) return -1;
+  }
+  bool unlit = false;
+  prim.material = exportMaterial(app, has_colors, unlit);
+  tinygltf::Material& mat = model.materials[static_cast<std::size_t>(prim.material)];
+  // solid FALSE: both sides visible (clause 6.23); lines and points have no sides.
+  if ((t == "IndexedFaceSet" || t == "ElevationGrid" || t == "Extrusion") && !rec.tri.solid) mat.doubleSided = true;
+  tinygltf::Mesh mesh;
+  mesh.name = !g->def_name.empty() ? g->def_name : shape->def_name;
+  mesh.primitives.push_back(prim);
+  model.meshes.push_back(mesh);
+  rec.mesh = static_cast<int>(model.meshes.size() - 1);
+  mesh_of_shape[shape] = rec.mesh;
+  shapes.push_back(std::move(rec));
+  if (report) {
+    ++report->meshes;
+    ++report->primitives;
+  }
+  return static_cast<int>(model.meshes.size() - 1);
+}
+
+// ---------------------------------------------------------------- lights and cameras
+
+int Builder::exportLight(const Node* n) {
+  tinygltf::Light l;
+  l.name = n->def_name;
+  Vec3 c = v3(n->value("color"));
+  l.color = {c.x, c.y, c.z};
+  l.intensity = n->value("intensity").asFloat();
+  const std::string& t = n->type->name;
+  if (!n->value("on").asBool()) l.intensity = 0;
+  if (t == "DirectionalLight") {
+    l.type = "directional";
+  } else if (t == "PointLight") {
+    l.type = "point";
+    l.range = n->value("radius").asFloat();
+  } else {
+    l.type = "spot";
+    l.range = n->value("radius").asFloat();
+    l.spot.outerConeAngle = std::min(1.5707963, static_cast<double>(n->value("cutOffAngle").asFloat()));
+    l.spot.innerConeAngle = std::min(l.spot.outerConeAngle * 0.999, static_cast<double>(n->value("beamWidth").asFloat()));
+  }
+  model.lights.push_back(l);
+  int light = static_cast<int>(model.lights.size() - 1);
+  // glTF lights shine down their node's -Z; VRML's carry a location and a direction.
+  tinygltf::Node node;
+  node.name = n->def_name;
+  if (t != "DirectionalLight") node.translation = dvec(v3(n->value("location")));
+  if (t != "PointLight") {
+    Vec3 d = normalize(v3(n->value("direction")));
+    Vec3 from(0, 0, -1);
+    Vec3 axis = cross(from, d);
+    double angle = std::acos(std::clamp(static_cast<double>(dot(from, d)), -1.0, 1.0));
+    Quat q = length(axis) > 1e-9f ? Quat::fromAxisAngle(axis.x, axis.y, axis.z, angle)
+                                  : (dot(from, d) < 0 ? Quat::fromAxisAngle(0, 1, 0, 3.14159265358979) : Quat{});
+    if (!isIdentity(q)) node.rotation = dquat(q);
+  }
+  tinygltf::Value::Object ext;
+  ext["light"] = tinygltf::Value(light);
+  node.extensions["KHR_lights_punctual"] = tinygltf::Value(ext);
+  useExtension("KHR_lights_punctual");
+  if (t == "DirectionalLight")
+    sink.note(n->loc, "DirectionalLight lights only its siblings in VRML; a glTF light lights the whole scene");
+  model.nodes.push_back(node);
+  return static_cast<int>(model.nodes.size() - 1);
+}
+
+int Builder::exportViewpoint(const Node* n) {
+  tinygltf::Camera cam;
+  cam.type = "perspective";
+  cam.name = n->value("description").asString();
+  cam.perspective.yfov = n->value("fieldOfView").asFloat();
+  cam.perspective.znear = 0.01;
+  cam.perspective.zfar = 1e6;  // VRML has no far plane by default; glTF wants a positive one when given
+  model.cameras.push_back(cam);
+  tinygltf::Node node;
+  node.name = n->def_name.empty() ? cam.name : n->def_name;
+  node.camera = static_cast<int>(model.cameras.size() - 1);
+  node.translation = dvec(v3(n->value("position")));
+  Quat q = q4(n->value("orientation"));
+  if (!isIdentity(q)) node.rotation = dquat(q);
+  model.nodes.push_back(node);
+  return static_cast<int>(model.nodes.size() - 1);
+}
+
+// ---------------------------------------------------------------- the node hierarchy
+
+// Clause 6.52: M = T * C * R * SR * S * SR^-1 * C^-1. Without a scaleOrientation this is one glTF
+// node, T' = T + C - R (S * C), R, S. With one, three nodes: (T + C, R * SR), (S), (-(SR^-1 C), SR^-1).
+int Builder::exportTransform(const Node* n, int depth) {
+  TransformRecord rec;
+  rec.vrml = n;
+  Vec3 t = v3(n->value("translation"));
+  Quat r = q4(n->value("rotation"));
+  Vec3 s = v3(n->value("scale"));
+  rec.center = v3(n->value("center"));
+  rec.scale_orientation = q4(n->value("scaleOrientation"));
+  rec.split = !isIdentity(rec.scale_orientation);
+  std::vector<int> kids;
+  exportChildren(n->value("children"), kids, depth);
+  tinygltf::Node outer;
+  outer.name = n->def_name;
+  if (!rec.split) {
+    Vec3 tt = t + rec.center - r.rotate(mul(s, rec.center));
+    if (!(tt == Vec3{})) outer.translation = dvec(tt);
+    if (!isIdentity(r)) outer.rotation = dquat(r);
+    if (!(s == Vec3{1, 1, 1})) outer.scale = dvec(s);
+    outer.children = kids;
+    model.nodes.push_back(outer);
+    rec.outer = static_cast<int>(model.nodes.size() - 1);
+  } else {
+    tinygltf::Node inner, middle;
+    inner.name = n->def_name.empty() ? "" : n->def_name + "_uncenter";
+    Quat so_inv = rec.scale_orientation.conjugate();
+    inner.rotation = dquat(so_inv);
+    Vec3 it = -so_inv.rotate(rec.center);
+    if (!(it == Vec3{})) inner.translation = dvec(it);
+    inner.children = kids;
+    model.nodes.push_back(inner);
+    rec.inner = static_cast<int>(model.nodes.size() - 1);
+    middle.name = n->def_name.empty() ? "" : n->def_name + "_scale";
+    middle.scale = dvec(s);
+    middle.children = {rec.inner};
+    model.nodes.push_back(middle);
+    rec.middle = static_cast<int>(model.nodes.size() - 1);
+    outer.translation = dvec(t + rec.center);
+    outer.rotation = dquat(r * rec.scale_orientation);
+    outer.children = {rec.middle};
+    model.nodes.push_back(outer);
+    rec.outer = static_cast<int>(model.nodes.size() - 1);
+  }
+  transforms[n] = rec;
+  return rec.outer;
+}
+
+void Builder::exportChildren(const FieldValue& children, std::vector<int>& out, int depth) {
+  for (const Node* c : children.nodes()) {
+    int k = exportNode(c, depth + 1);
+    if (k >= 0) out.push_back(k);
+  }
+}
+
+int Builder::exportNode(const Node* n, int depth) {
+  if (!n || depth > 512) return -1;
+  if (!n->type->builtin) {
+    warnNotCarried(n, "an EXTERNPROTO that was not resolved cannot be expanded");
+    return -1;
+  }
+  const std::string& t = n->type->name;
+  if (t == "Transform") return exportTransform(n, depth);
+  if (t == "Shape") {
+    int mesh = exportShape(n);
+    if (mesh < 0) return -1;
+    tinygltf::Node node;
+    node.name = n->def_name;
+    node.mesh = mesh;
+    model.nodes.push_back(node);
+    int idx = static_cast<int>(model.nodes.size() - 1);
+    for (ShapeRecord& r : shapes)
+      if (r.mesh == mesh) r.nodes.push_back(idx);
+    return idx;
+  }
+  if (t == "Group" || t == "Anchor" || t == "Billboard" || t == "Collision" || t == "Switch" || t == "LOD") {
+    tinygltf::Node node;
+    node.name = n->def_name;
+    std::vector<int> kids;
+    if (t == "Switch") {
+      int which = n->value("whichChoice").asInt();
+      const auto& choice = n->value("choice").nodes();
+      for (std::size_t i = 0; i < choice.size(); ++i) {
+        if (static_cast<int>(i) == which) {
+          int k = exportNode(choice[i], depth + 1);
+          if (k >= 0) kids.push_back(k);
+        } else if (choice[i]) {
+          warnNotCarried(choice[i], "a Switch choice that is not shown (whichChoice " + std::to_string(which) + ")");
+        }
+      }
+    } else if (t == "LOD") {
+      const auto& level = n->value("level").nodes();
+      for (std::size_t i = 0; i < level.size(); ++i) {
+        if (i == 0) {
+          int k = exportNode(level[i], depth + 1);
+          if (k >= 0) kids.push_back(k);
+        } else if (level[i]) {
+          warnNotCarried(level[i], "LOD level " + std::to_string(i) + " (only the most detailed level is exported)");
+        }
+      }
+    } else {
+      exportChildren(n->value("children"), kids, depth);
+      if (t == "Billboard") sink.warning(n->loc, "Billboard: its turning toward the viewer is not carried into glTF");
+      if (t == "Anchor") sink.warning(n->loc, "Anchor: its link is not carried into glTF (its children are)");
+    }
+    node.children = kids;
+    model.nodes.push_back(node);
+    return static_cast<int>(model.nodes.size() - 1);
+  }
+  if (t == "DirectionalLight" || t == "PointLight" || t == "SpotLight") return exportLight(n);
+  if (t == "Viewpoint") return exportViewpoint(n);
+  if (t == "WorldInfo") return -1;  // carried into asset.extras
+  if (t == "Inline") {
+    warnNotCarried(n, "Inline files are not read for conversion (read them with --inline)");
+    return -1;
+  }
+  // Everything else has no glTF equivalent: sensors, Script, interpolators, TimeSensor, Sound,
+  // Background, Fog, NavigationInfo.
+  warnNotCarried(n, "glTF has no equivalent");
+  return -1;
+}
+
+void Builder::exportScene(const Scene& s) {
+  base_dir = fs::path(fileName(s.file)).has_parent_path() ? fs::path(fileName(s.file)).parent_path().string() : ".";
+  tinygltf::Scene scene;
+  for (const Statement& st : s.root.statements) {
+    if (st.kind != Statement::Kind::kNode) continue;
+    const Node* n = st.node;
+    if (n->type->builtin && n->type->name == "WorldInfo") {
+      tinygltf::Value::Object extras;
+      extras["title"] = tinygltf::Value(n->value("title").asString());
+      tinygltf::Value::Array info;
+      for (const std::string& i : n->value("info").strings()) info.push_back(tinygltf::Value(i));
+      extras["info"] = tinygltf::Value(info);
+      model.asset.extras = tinygltf::Value(extras);
+    }
+    int k = exportNode(n, 0);
+    if (k >= 0) scene.nodes.push_back(k);
+  }
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+}
+
+namespace {
+
+// tinygltf writes a buffer's byteLength from its data; the meshopt fallback buffer has no data
+// but must declare the size of the uncompressed views (EXT_meshopt_compression), so the JSON is
+// patched after writing (and a .glb repacked: 12-byte header, JSON chunk, BIN chunk).
+void patchMeshoptFallback(std::string& out, bool binary, std::size_t fallback) {
+  auto fix = [&](std::string& json) {
+    nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
+    if (j.is_discarded() || !j.contains("buffers")) return;
+    for (auto& buf : j["buffers"]) {
+      if (buf.contains("extensions") && buf["extensions"].contains("EXT_meshopt_compression")) {
+        buf.erase("uri");
+        buf["byteLength"] = fallback;
+      }
+    }
+    json = binary ? j.dump() : j.dump(2);
+  };
+  if (!binary) {
+    fix(out);
+    return;
+  }
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, out.data() + at, 4);
+    return v;
+  };
+  if (out.size() < 20) return;
+  std::uint32_t json_len = u32(12);
+  std::string json = out.substr(20, json_len);
+  std::string rest = out.substr(20 + json_len);  // the BIN chunk, if any
+  fix(json);
+  while (json.size() % 4) json += ' ';
+  std::string glb(12, '\0');
+  auto put = [](std::string& s, std::uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); };
+  std::string chunk;
+  put(chunk, static_cast<std::uint32_t>(json.size()));
+  chunk += "JSON";
+  chunk += json;
+  glb.replace(0, 4, "glTF");
+  std::uint32_t version = 2, total = static_cast<std::uint32_t>(12 + chunk.size() + rest.size());
+  std::memcpy(glb.data() + 4, &version, 4);
+  std::memcpy(glb.data() + 8, &total, 4);
+  out = glb + chunk + rest;
+}
+
+}  // namespace
+
+bool Builder::finish(std::string& out) {
+  model.asset.version = "2.0";
+  model.asset.generator = "InterFace iface 0.1.0";
+  if (opts.meshopt && !meshoptCompress(*this, sink)) return false;
+  if (!bin.empty()) {
+    tinygltf::Buffer buf;
+    buf.data = bin;
+    model.buffers.insert(model.buffers.begin(), buf);
+  }
+  tinygltf::TinyGLTF io;
+  std::ostringstream os;
+  if (!io.WriteGltfSceneToStream(&model, os, /*prettyPrint=*/!opts.binary, /*writeBinary=*/opts.binary)) {
+    sink.error({}, "glTF: writing failed");
+    return false;
+  }
+  out = os.str();
+  if (opts.meshopt) patchMeshoptFallback(out, opts.binary, fallback_bytes);
+  if (report) {
+    report->nodes = model.nodes.size();
+    report->bytes = out.size();
+  }
+  return true;
+}
+
+}  // namespace iface::gltf_detail
+
+namespace iface {
+
+bool sceneToGltf(const Scene& scene, const GltfOptions& opts, std::string& out, GltfReport* report,
+                 DiagnosticSink& sink) {
+  std::unique_ptr<Scene> expanded = expandPrototypes(scene, sink);
+  gltf_detail::Builder b(opts, sink, report);
+  b.exportScene(*expanded);
+  for (const Statement& st : expanded->root.statements)
+    if (st.kind == Statement::Kind::kRoute) {
+      const Route& r = *st.route;
+      sink.warning(r.loc, "ROUTE " + r.from_node + "." + r.from_event + " TO " + r.to_node + "." + r.to_event +
+                              " is not carried into glTF (events do not exist there)");
+      if (report) ++report->not_carried["ROUTE"];
+    }
+  return b.finish(out);
+}
+
+}  // namespace iface

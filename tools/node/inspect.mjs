@@ -1,0 +1,126 @@
+// Loads a .glb with three.js's GLTFLoader (as a web viewer would, with Draco and meshopt
+// decoders) and prints what it found as JSON: meshes (name, vertex count, morph target names,
+// decoded POSITION and NORMAL arrays when asked), animations (name, duration, tracks), and the
+// morph weights three.js's AnimationMixer gives at the requested times.
+// usage: node inspect.mjs FILE.glb [--times t1,t2,...] [--positions]
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { DRACOLoader } from 'three/examples/jsm/loaders/DRACOLoader.js';
+import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
+
+const args = process.argv.slice(2);
+const file = args[0];
+const times = (() => {
+  const i = args.indexOf('--times');
+  return i >= 0 ? args[i + 1].split(',').map(Number) : [];
+})();
+const withPositions = args.includes('--positions');
+
+// DRACOLoader decodes in Web Workers by default; Node has none, so decode on this thread with
+// the wasm decoder three.js ships (examples/jsm/libs/draco/gltf).
+class NodeDracoLoader extends DRACOLoader {
+  async decodeDracoFile(buffer, callback, attributeIDs, attributeTypes) {
+    const here = path.dirname(fileURLToPath(import.meta.url));
+    const dir = path.join(here, 'node_modules/three/examples/jsm/libs/draco/gltf');
+    if (!this.decoderModule) {
+      const js = fs.readFileSync(path.join(dir, 'draco_wasm_wrapper.js'), 'utf8');
+      const wasmBinary = fs.readFileSync(path.join(dir, 'draco_decoder.wasm'));
+      const factory = new Function('module', 'exports', js + '\nreturn DracoDecoderModule;')({ exports: {} }, {});
+      this.decoderModule = await factory({ wasmBinary });
+    }
+    const geometry = decodeWithModule(this.decoderModule, buffer, attributeIDs, attributeTypes);
+    callback(this._createGeometry(geometry));
+  }
+}
+
+function decodeWithModule(draco, buffer, attributeIDs, attributeTypes) {
+  const decoder = new draco.Decoder();
+  const array = new Int8Array(buffer);
+  const geometryType = decoder.GetEncodedGeometryType(array);
+  if (geometryType !== draco.TRIANGULAR_MESH) throw new Error('not a Draco mesh');
+  const mesh = new draco.Mesh();
+  const status = decoder.DecodeArrayToMesh(array, array.byteLength, mesh);
+  if (!status.ok() || mesh.ptr === 0) throw new Error('Draco decoding failed: ' + status.error_msg());
+  const geometry = { index: null, attributes: [] };
+  for (const name in attributeIDs) {
+    const attribute = decoder.GetAttributeByUniqueId(mesh, attributeIDs[name]);
+    const numComponents = attribute.num_components();
+    const numPoints = mesh.num_points();
+    const numValues = numPoints * numComponents;
+    const byteLength = numValues * Float32Array.BYTES_PER_ELEMENT;
+    const ptr = draco._malloc(byteLength);
+    decoder.GetAttributeDataArrayForAllPoints(mesh, attribute, draco.DT_FLOAT32, byteLength, ptr);
+    const array32 = new Float32Array(draco.HEAPF32.buffer, ptr, numValues).slice();
+    draco._free(ptr);
+    geometry.attributes.push({ name, array: array32, itemSize: numComponents });
+  }
+  const numFaces = mesh.num_faces();
+  const numIndices = numFaces * 3;
+  const byteLength = numIndices * 4;
+  const ptr = draco._malloc(byteLength);
+  decoder.GetTrianglesUInt32Array(mesh, byteLength, ptr);
+  geometry.index = { array: new Uint32Array(draco.HEAPF32.buffer, ptr, numIndices).slice(), itemSize: 1 };
+  draco._free(ptr);
+  draco.destroy(mesh);
+  draco.destroy(decoder);
+  return geometry;
+}
+
+const data = fs.readFileSync(file);
+const loader = new GLTFLoader();
+// Node has no DOM to decode images into: textures become empty THREE.Texture objects (their
+// bytes are checked by the validator instead).
+loader.register((parser) => {
+  parser.loadTextureImage = async () => new THREE.Texture();
+  return { name: 'node_textures' };
+});
+loader.setDRACOLoader(new NodeDracoLoader());
+loader.setMeshoptDecoder(MeshoptDecoder);
+await MeshoptDecoder.ready;
+const gltf = await new Promise((resolve, reject) =>
+  loader.parse(data.buffer.slice(data.byteOffset, data.byteOffset + data.byteLength), '', resolve, reject));
+
+const out = { meshes: [], animations: [], samples: [] };
+const morphMeshes = [];
+gltf.scene.traverse((o) => {
+  if (!o.isMesh && !o.isLine && !o.isPoints) return;
+  const g = o.geometry;
+  const m = {
+    name: o.name,
+    kind: o.isMesh ? 'mesh' : o.isLine ? 'line' : 'points',
+    vertices: g.attributes.position.count,
+    morphTargets: g.morphAttributes.position ? g.morphAttributes.position.length : 0,
+    targetNames: o.morphTargetDictionary ? Object.keys(o.morphTargetDictionary).sort((a, b) => o.morphTargetDictionary[a] - o.morphTargetDictionary[b]) : [],
+  };
+  if (withPositions) {
+    m.position = Array.from(g.attributes.position.array);
+    if (g.attributes.normal) m.normal = Array.from(g.attributes.normal.array);
+    if (g.morphAttributes.position) m.morphPosition = g.morphAttributes.position.map((a) => Array.from(a.array));
+  }
+  out.meshes.push(m);
+  if (o.morphTargetInfluences) morphMeshes.push(o);
+});
+for (const clip of gltf.animations) {
+  out.animations.push({
+    name: clip.name,
+    duration: clip.duration,
+    tracks: clip.tracks.map((t) => ({ name: t.name, keys: t.times.length })),
+  });
+}
+if (gltf.animations.length && times.length) {
+  const mixer = new THREE.AnimationMixer(gltf.scene);
+  const action = mixer.clipAction(gltf.animations[0]);
+  action.play();
+  for (const t of times) {
+    mixer.setTime(t);
+    const s = { time: t, weights: morphMeshes.length ? Array.from(morphMeshes[0].morphTargetInfluences) : [], nodes: {} };
+    gltf.scene.traverse((o) => {
+      if (o.name) s.nodes[o.name] = { position: o.position.toArray(), quaternion: o.quaternion.toArray(), scale: o.scale.toArray() };
+    });
+    out.samples.push(s);
+  }
+}
+console.log(JSON.stringify(out));
