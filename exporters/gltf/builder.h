@@ -66,6 +66,14 @@ class Builder {
   std::map<std::string, int> texture_of_url;
   std::string base_dir;  // for texture urls
   std::size_t fallback_bytes = 0;  // meshopt: the size of the uncompressed fallback buffer
+  // meshopt: the EXT_meshopt_compression object of each re-encoded view (tinygltf does not write
+  // bufferView extensions, so finish() adds them to the JSON).
+  struct MeshoptView {
+    int view;
+    std::size_t byte_offset, byte_length, byte_stride, count;
+    std::string mode, filter;
+  };
+  std::vector<MeshoptView> meshopt_views;
 
  private:
   int exportNode(const Node* n, int depth);

@@ -199,15 +199,8 @@ bool meshoptCompress(Builder& b, DiagnosticSink& sink) {
     else
       v.byteStride = 0;
     fallback += e.raw.size();
-    tinygltf::Value::Object ext;
-    ext["buffer"] = tinygltf::Value(0);
-    ext["byteOffset"] = tinygltf::Value(static_cast<int>(out.size()));
-    ext["byteLength"] = tinygltf::Value(static_cast<int>(e.data.size()));
-    ext["byteStride"] = tinygltf::Value(static_cast<int>(e.stride));
-    ext["count"] = tinygltf::Value(static_cast<int>(e.count));
-    ext["mode"] = tinygltf::Value(std::string(e.mode));
-    if (e.filter) ext["filter"] = tinygltf::Value(std::string(e.filter));
-    v.extensions["EXT_meshopt_compression"] = tinygltf::Value(ext);
+    b.meshopt_views.push_back({static_cast<int>(vi), out.size(), e.data.size(), e.stride, e.count, e.mode,
+                               e.filter ? e.filter : ""});
     out.insert(out.end(), e.data.begin(), e.data.end());
     view_done[vi] = true;
   }

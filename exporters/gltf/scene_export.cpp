@@ -627,18 +627,31 @@ void Builder::exportScene(const Scene& s) {
 
 namespace {
 
-// tinygltf writes a buffer's byteLength from its data; the meshopt fallback buffer has no data
-// but must declare the size of the uncompressed views (EXT_meshopt_compression), so the JSON is
-// patched after writing (and a .glb repacked: 12-byte header, JSON chunk, BIN chunk).
-void patchMeshoptFallback(std::string& out, bool binary, std::size_t fallback) {
+// tinygltf writes a buffer's byteLength from its data, and no bufferView extensions; the meshopt
+// fallback buffer has no data but declares the size of the uncompressed views, and each
+// re-encoded view carries its EXT_meshopt_compression object, so the JSON is patched after
+// writing (and a .glb repacked: 12-byte header, JSON chunk, BIN chunk).
+void patchMeshopt(std::string& out, bool binary, std::size_t fallback, const std::vector<Builder::MeshoptView>& views) {
   auto fix = [&](std::string& json) {
     nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
     if (j.is_discarded() || !j.contains("buffers")) return;
-    for (auto& buf : j["buffers"]) {
-      if (buf.contains("extensions") && buf["extensions"].contains("EXT_meshopt_compression")) {
-        buf.erase("uri");
-        buf["byteLength"] = fallback;
-      }
+    // The fallback buffer is the last one (meshoptCompress appends it after the BIN buffer).
+    auto& buffers = j["buffers"];
+    if (buffers.size() >= 2) {
+      auto& buf = buffers[buffers.size() - 1];
+      buf.erase("uri");
+      buf["byteLength"] = fallback;
+      buf["extensions"]["EXT_meshopt_compression"]["fallback"] = true;
+    }
+    for (const Builder::MeshoptView& v : views) {
+      nlohmann::json ext = {{"buffer", 0},
+                            {"byteOffset", v.byte_offset},
+                            {"byteLength", v.byte_length},
+                            {"byteStride", v.byte_stride},
+                            {"count", v.count},
+                            {"mode", v.mode}};
+      if (!v.filter.empty()) ext["filter"] = v.filter;
+      j["bufferViews"][static_cast<std::size_t>(v.view)]["extensions"]["EXT_meshopt_compression"] = ext;
     }
     json = binary ? j.dump() : j.dump(2);
   };
@@ -688,7 +701,7 @@ bool Builder::finish(std::string& out) {
     return false;
   }
   out = os.str();
-  if (opts.meshopt) patchMeshoptFallback(out, opts.binary, fallback_bytes);
+  if (opts.meshopt) patchMeshopt(out, opts.binary, fallback_bytes, meshopt_views);
   if (report) {
     report->nodes = model.nodes.size();
     report->bytes = out.size();

@@ -6,6 +6,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { createRequire } from 'node:module';
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/examples/jsm/loaders/DRACOLoader.js';
@@ -22,17 +23,27 @@ const withPositions = args.includes('--positions');
 // DRACOLoader decodes in Web Workers by default; Node has none, so decode on this thread with
 // the wasm decoder three.js ships (examples/jsm/libs/draco/gltf).
 class NodeDracoLoader extends DRACOLoader {
-  async decodeDracoFile(buffer, callback, attributeIDs, attributeTypes) {
-    const here = path.dirname(fileURLToPath(import.meta.url));
-    const dir = path.join(here, 'node_modules/three/examples/jsm/libs/draco/gltf');
-    if (!this.decoderModule) {
-      const js = fs.readFileSync(path.join(dir, 'draco_wasm_wrapper.js'), 'utf8');
-      const wasmBinary = fs.readFileSync(path.join(dir, 'draco_decoder.wasm'));
-      const factory = new Function('module', 'exports', js + '\nreturn DracoDecoderModule;')({ exports: {} }, {});
-      this.decoderModule = await factory({ wasmBinary });
+  preload() {
+    return this;
+  }
+  async decodeDracoFile(buffer, callback, attributeIDs, attributeTypes, vertexColorSpace, onError = () => {}) {
+    try {
+      const here = path.dirname(fileURLToPath(import.meta.url));
+      const dir = path.join(here, 'node_modules/three/examples/jsm/libs/draco/gltf');
+      if (!this.decoderModule) {
+        const js = fs.readFileSync(path.join(dir, 'draco_wasm_wrapper.js'), 'utf8');
+        const wasmBinary = fs.readFileSync(path.join(dir, 'draco_decoder.wasm'));
+        // The wrapper is a CommonJS script: give it require, module and __dirname.
+        const factory = new Function('module', 'exports', 'require', '__dirname', js + '\nreturn DracoDecoderModule;')(
+          { exports: {} }, {}, createRequire(import.meta.url), dir);
+        this.decoderModule = await factory({ wasmBinary });
+      }
+      const geometry = decodeWithModule(this.decoderModule, buffer, attributeIDs, attributeTypes);
+      for (const a of geometry.attributes) a.vertexColorSpace = vertexColorSpace;
+      callback(this._createGeometry(geometry));
+    } catch (e) {
+      onError(e);
     }
-    const geometry = decodeWithModule(this.decoderModule, buffer, attributeIDs, attributeTypes);
-    callback(this._createGeometry(geometry));
   }
 }
 
