@@ -33,6 +33,10 @@ std::vector<double> dquat(const Quat& q0) {
 }
 bool isIdentity(const Quat& q) { return std::fabs(std::fabs(q.w) - 1.0) < 1e-12; }
 
+// A node's glTF name: its DEF name, else its VRML type (also keeps tinygltf from writing an
+// empty node as null).
+std::string nodeName(const Node* n) { return n->def_name.empty() ? n->type->name : n->def_name; }
+
 }  // namespace
 
 // ---------------------------------------------------------------- buffers
@@ -441,7 +445,7 @@ int Builder::exportLight(const Node* n) {
   int light = static_cast<int>(model.lights.size() - 1);
   // glTF lights shine down their node's -Z; VRML's carry a location and a direction.
   tinygltf::Node node;
-  node.name = n->def_name;
+  node.name = nodeName(n);
   if (t != "DirectionalLight") node.translation = dvec(v3(n->value("location")));
   if (t != "PointLight") {
     Vec3 d = normalize(v3(n->value("direction")));
@@ -496,7 +500,7 @@ int Builder::exportTransform(const Node* n, int depth) {
   std::vector<int> kids;
   exportChildren(n->value("children"), kids, depth);
   tinygltf::Node outer;
-  outer.name = n->def_name;
+  outer.name = nodeName(n);
   if (!rec.split) {
     Vec3 tt = t + rec.center - r.rotate(mul(s, rec.center));
     if (!(tt == Vec3{})) outer.translation = dvec(tt);
@@ -507,7 +511,7 @@ int Builder::exportTransform(const Node* n, int depth) {
     rec.outer = static_cast<int>(model.nodes.size() - 1);
   } else {
     tinygltf::Node inner, middle;
-    inner.name = n->def_name.empty() ? "" : n->def_name + "_uncenter";
+    inner.name = nodeName(n) + "_uncenter";
     Quat so_inv = rec.scale_orientation.conjugate();
     inner.rotation = dquat(so_inv);
     Vec3 it = -so_inv.rotate(rec.center);
@@ -515,7 +519,7 @@ int Builder::exportTransform(const Node* n, int depth) {
     inner.children = kids;
     model.nodes.push_back(inner);
     rec.inner = static_cast<int>(model.nodes.size() - 1);
-    middle.name = n->def_name.empty() ? "" : n->def_name + "_scale";
+    middle.name = nodeName(n) + "_scale";
     middle.scale = dvec(s);
     middle.children = {rec.inner};
     model.nodes.push_back(middle);
@@ -549,7 +553,7 @@ int Builder::exportNode(const Node* n, int depth) {
     int mesh = exportShape(n);
     if (mesh < 0) return -1;
     tinygltf::Node node;
-    node.name = n->def_name;
+    node.name = nodeName(n);
     node.mesh = mesh;
     model.nodes.push_back(node);
     int idx = static_cast<int>(model.nodes.size() - 1);
@@ -559,7 +563,7 @@ int Builder::exportNode(const Node* n, int depth) {
   }
   if (t == "Group" || t == "Anchor" || t == "Billboard" || t == "Collision" || t == "Switch" || t == "LOD") {
     tinygltf::Node node;
-    node.name = n->def_name;
+    node.name = nodeName(n);
     std::vector<int> kids;
     if (t == "Switch") {
       int which = n->value("whichChoice").asInt();
@@ -607,6 +611,8 @@ int Builder::exportNode(const Node* n, int depth) {
 void Builder::exportScene(const Scene& s) {
   base_dir = fs::path(fileName(s.file)).has_parent_path() ? fs::path(fileName(s.file)).parent_path().string() : ".";
   tinygltf::Scene scene;
+  scene.name = fs::path(fileName(s.file)).stem().string();
+  if (scene.name.empty()) scene.name = "scene";
   for (const Statement& st : s.root.statements) {
     if (st.kind != Statement::Kind::kNode) continue;
     const Node* n = st.node;

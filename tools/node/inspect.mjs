@@ -124,6 +124,9 @@ for (const clip of gltf.animations) {
 if (gltf.animations.length && times.length) {
   const mixer = new THREE.AnimationMixer(gltf.scene);
   const action = mixer.clipAction(gltf.animations[0]);
+  // Play once and hold the last frame, so that sampling at the very end gives the end.
+  action.setLoop(THREE.LoopOnce, 1);
+  action.clampWhenFinished = true;
   action.play();
   for (const t of times) {
     mixer.setTime(t);

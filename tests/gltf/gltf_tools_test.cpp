@@ -1,0 +1,252 @@
+// glTF files checked by independent tools, as a user's viewer would read them: the Khronos
+// glTF-Validator (zero errors) and three.js's GLTFLoader (targets, names, sampled animation).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "support/test_support.h"
+
+namespace iface {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string tools() { return test::sourceDir() + "/tools/node"; }
+
+bool toolsPresent() { return fs::exists(tools() + "/node_modules/gltf-validator") && fs::exists(tools() + "/node_modules/three"); }
+
+#define REQUIRE_TOOLS()                                                                            \
+  do {                                                                                             \
+    if (!toolsPresent()) FAIL() << "the npm tools are missing: run scripts/setup (it installs them)"; \
+  } while (0)
+
+// Validates files; returns one report per file.
+std::vector<json> validate(const std::vector<std::string>& files) {
+  std::vector<json> out;
+  for (std::size_t i = 0; i < files.size(); i += 200) {
+    std::string cmd = "node " + tools() + "/validate.mjs";
+    for (std::size_t k = i; k < files.size() && k < i + 200; ++k) cmd += " '" + files[k] + "'";
+    auto r = test::run(cmd);
+    std::stringstream ss(r.out);
+    for (std::string line; std::getline(ss, line);)
+      if (!line.empty()) out.push_back(json::parse(line));
+  }
+  return out;
+}
+
+json inspect(const std::string& file, const std::string& extra = "") {
+  auto r = test::run("node " + tools() + "/inspect.mjs '" + file + "' " + extra);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return json::parse(r.out.empty() ? "{}" : r.out);
+}
+
+std::string iface() { return test::ifaceBinary(); }
+
+// A small rig: a triangle face with three expressions (a, b move points, t turns the head).
+class ToolsRig : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::tempDir("gltf_tools_rig");
+    auto face = [](int moved, const char* rot) {
+      std::string p;
+      for (int i = 0; i < 4; ++i) p += std::to_string(i) + (i == moved ? " 1 0, " : " 0 0, ");
+      return std::string("#VRML V2.0 utf8\nDEF Head Transform { center 0 -1 0 rotation ") + rot +
+             " children Shape { geometry IndexedFaceSet { coord DEF C Coordinate { point [ " + p +
+             "0 5 0 ] } coordIndex [ 0 1 4 -1 1 2 4 -1 2 3 4 -1 ] } } }\n";
+    };
+    test::writeText(dir_ + "/canonical.wrl", face(-1, "0 0 1 0"));
+    test::writeText(dir_ + "/a.wrl", face(0, "0 0 1 0"));
+    test::writeText(dir_ + "/b.wrl", face(2, "0 0 1 0"));
+    test::writeText(dir_ + "/t.wrl", face(-1, "0 1 0 0.5"));
+    test::writeText(dir_ + "/order.txt", "a\nb\nt\n");
+    ASSERT_EQ(test::run(iface() + " extract --dir " + dir_ + " -o " + dir_ + "/f.rig").status, 0);
+    test::writeText(dir_ + "/x.act",
+                    "Action A 0 inf 0\n  a 0 1 inf 0 linear 0 0 2 1 4 -1\n  b 0 0 inf 0 sine 0.5 0.5 0 0.5\n"
+                    "  t 0 0 inf 0 linear 0 0 4 1\n");
+    test::writeText(dir_ + "/s.script", "group g alpha 0\nat 0 start A in g\n");
+    anim_ = " --actions " + dir_ + "/x.act --script " + dir_ + "/s.script --fps 10 --duration 4";
+  }
+  std::string dir_, anim_;
+};
+
+TEST_F(ToolsRig, ThreeJsPlaysWhatIfaceWeightsPrints) {
+  REQUIRE_TOOLS();
+  std::string glb = dir_ + "/f.glb";
+  auto bake = test::run(iface() + " bake " + dir_ + "/f.rig" + anim_ + " -o " + glb);
+  ASSERT_EQ(bake.status, 0) << bake.err;
+  auto v = validate({glb});
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0]["errors"], 0) << v[0].dump();
+  auto w = test::run(iface() + " weights " + dir_ + "/f.rig" + anim_ + " --json");
+  ASSERT_EQ(w.status, 0) << w.err;
+  json weights = json::parse(w.out);
+  // Sample at every frame time and halfway between frames.
+  std::string times;
+  std::vector<double> ts;
+  for (double t = 0; t <= 4.0001; t += 0.05) {
+    ts.push_back(t);
+    times += (times.empty() ? "" : ",") + std::to_string(t);
+  }
+  json got = inspect(glb, "--times " + times);
+  ASSERT_EQ(got["meshes"].size(), 1u);
+  EXPECT_EQ(got["meshes"][0]["morphTargets"], 3);
+  EXPECT_EQ(got["meshes"][0]["targetNames"], json::array({"a", "b", "t"}));
+  const auto& frames = weights["frames"];
+  const double tol = 0.001 + 1e-6;  // the reduction tolerance (weight)
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    double t = ts[i];
+    // iface weights at t: exact at frames, linear between them (what LINEAR sampling means).
+    double f = t * 10;
+    std::size_t f0 = static_cast<std::size_t>(std::floor(f + 1e-9));
+    std::size_t f1 = std::min(f0 + 1, frames.size() - 1);
+    double u = f - static_cast<double>(f0);
+    const auto& sample = got["samples"][i];
+    for (std::size_t k = 0; k < 3; ++k) {
+      double a = frames[f0]["weights"][k], b = frames[f1]["weights"][k];
+      double expect = a + (b - a) * (u < 1e-9 ? 0 : u);
+      EXPECT_NEAR(sample["weights"][k].get<double>(), expect, tol) << "t=" << t << " target " << k;
+    }
+  }
+  // The head's rotation: t's weight times 0.5 rad about Y; at t = 2 s the weight is 0.5: 0.25 rad.
+  const auto& q = got["samples"][40]["nodes"]["Head"]["quaternion"];
+  EXPECT_NEAR(2 * std::asin(q[1].get<double>()), 0.25, 1e-3);
+}
+
+TEST_F(ToolsRig, DracoAndMeshoptDecodeToTheSameVertices) {
+  REQUIRE_TOOLS();
+  std::map<std::string, json> got;
+  for (std::string mode : {"", "--draco", "--meshopt"}) {
+    std::string glb = dir_ + "/c" + mode + ".glb";
+    auto bake = test::run(iface() + " bake " + dir_ + "/f.rig" + anim_ + " -o " + glb + " " + mode);
+    ASSERT_EQ(bake.status, 0) << bake.err;
+    EXPECT_EQ(validate({glb})[0]["errors"], 0);
+    got[mode] = inspect(glb, "--positions --times 1,2.5");
+  }
+  const auto& plain = got[""]["meshes"][0];
+  for (std::string mode : {"--draco", "--meshopt"}) {
+    const auto& m = got[mode]["meshes"][0];
+    ASSERT_EQ(m["vertices"], plain["vertices"]) << mode;
+    // Quantization: Draco keeps 16 bits over the positions' range (5 here): 5/65535; meshopt's
+    // exponential filter keeps a 16-bit mantissa: relative 2^-15 of the largest component.
+    double step = mode == "--draco" ? 5.0 / 65535 : 5.0 / 32768;
+    for (std::size_t i = 0; i < plain["position"].size(); ++i)
+      EXPECT_NEAR(m["position"][i].get<double>(), plain["position"][i].get<double>(), step) << mode << " " << i;
+    for (std::size_t t = 0; t < plain["morphPosition"].size(); ++t)
+      for (std::size_t i = 0; i < plain["morphPosition"][t].size(); ++i)
+        EXPECT_NEAR(m["morphPosition"][t][i].get<double>(), plain["morphPosition"][t][i].get<double>(), 1.0 / 32768)
+            << mode;
+    for (std::size_t s = 0; s < 2; ++s)
+      for (std::size_t k = 0; k < 3; ++k)
+        EXPECT_NEAR(got[mode]["samples"][s]["weights"][k].get<double>(), got[""]["samples"][s]["weights"][k].get<double>(),
+                    1e-4)
+            << mode;
+  }
+}
+
+TEST(GltfTools, EveryFileTheUnitTestsWriteIsValid) {
+  REQUIRE_TOOLS();
+  std::string dir = test::tempDir("gltf_unit_outputs");
+  auto r = test::run("IFACE_GLTF_TEST_OUT=" + dir + " " + test::binaryDir() + "/tests/gltf/gltf_test");
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::vector<std::string> files;
+  for (const auto& f : fs::directory_iterator(dir))
+    if (f.path().extension() == ".glb") files.push_back(f.path().string());
+  EXPECT_GE(files.size(), 8u);
+  for (const json& v : validate(files)) EXPECT_EQ(v["errors"], 0) << v.dump();
+}
+
+// Every valid file of the corpus converts, validator-clean; the counts and the warnings by kind are
+// printed.
+TEST(GltfTools, CorpusConverts) {
+  IFACE_REQUIRE_SHARED();
+  REQUIRE_TOOLS();
+  std::string corpus = test::sharedDir() + "/corpus";
+  std::set<std::string> not_valid;
+  std::ifstream ex(test::sourceDir() + "/tests/corpus/expectations.tsv");
+  for (std::string line; std::getline(ex, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::string path = line.substr(0, line.find('\t'));
+    std::string kind = line.substr(line.find('\t') + 1);
+    kind = kind.substr(0, kind.find('\t'));
+    if (kind != "counts" && kind != "inline") not_valid.insert(path);
+  }
+  std::string out = test::tempDir("gltf_corpus");
+  std::vector<std::string> files;
+  std::map<std::string, int> warnings;
+  int converted = 0, failed = 0;
+  std::ifstream manifest(corpus + "/MANIFEST.tsv");
+  std::string line;
+  std::getline(manifest, line);
+  int n = 0;
+  while (std::getline(manifest, line)) {
+    std::string path = line.substr(0, line.find('\t'));
+    if (path.empty() || not_valid.count(path)) continue;
+    std::string glb = out + "/" + std::to_string(n++) + ".glb";
+    auto r = test::run(iface() + " convert '" + corpus + "/" + path + "' -o " + glb);
+    if (r.status != 0) {
+      ++failed;
+      ADD_FAILURE() << path << ": " << r.err;
+      continue;
+    }
+    ++converted;
+    files.push_back(glb);
+    std::stringstream es(r.err);
+    for (std::string w; std::getline(es, w);) {
+      auto at = w.find("warning: ");
+      if (at == std::string::npos) continue;
+      std::string msg = w.substr(at + 9);
+      std::string kind = msg.find("is not carried into glTF") != std::string::npos ? msg.substr(0, msg.find(' ')) + " not carried"
+                         : msg.find("ROUTE") == 0                                  ? "ROUTE not carried"
+                                                                                   : msg.substr(0, 40);
+      ++warnings[kind];
+    }
+  }
+  int invalid = 0;
+  for (const json& r : validate(files))
+    if (r["errors"] != 0) {
+      ++invalid;
+      ADD_FAILURE() << r.dump();
+    }
+  std::printf("\ncorpus to glTF: %d files converted, %d failed, %d with validator errors\n", converted, failed, invalid);
+  for (const auto& [k, v] : warnings) std::printf("  warnings: %-50s %d\n", k.c_str(), v);
+  EXPECT_GT(converted, 300);
+}
+
+// Jane, the FaceGen head, with the paper's BLE taken from its morphs, bakes with the demo script.
+TEST(GltfTools, JaneBakesWithTheDemoScript) {
+  IFACE_REQUIRE_SHARED();
+  REQUIRE_TOOLS();
+  std::string dir = test::tempDir("gltf_jane");
+  std::string src = test::sourceDir();
+  ASSERT_EQ(test::run(iface() + " import-tri " + test::sharedDir() + "/faces/facegen/Jane.tri -o " + dir +
+                      "/jane --head-rotations 30")
+                .status,
+            0);
+  auto ex = test::run(iface() + " extract --dir " + dir + "/jane --order " + src + "/samples/facegen/jane-ble.txt -o " + dir +
+                      "/jane.rig");
+  ASSERT_EQ(ex.status, 0) << ex.err;
+  std::string actions;
+  for (const auto& e : fs::directory_iterator(src + "/samples/anim"))
+    if (e.path().extension() == ".act") actions += " --actions " + e.path().string();
+  for (std::string mode : {"", "--draco", "--meshopt"}) {
+    std::string glb = dir + "/jane" + mode + ".glb";
+    auto bake = test::run(iface() + " bake " + dir + "/jane.rig" + actions + " --expressions " + src +
+                          "/samples/anim/expressions.set --script " + src + "/samples/anim/demo.script -o " + glb + " " + mode);
+    ASSERT_EQ(bake.status, 0) << bake.err;
+    auto v = validate({glb});
+    EXPECT_EQ(v[0]["errors"], 0) << v[0].dump();
+    json got = inspect(glb, "--times 10");
+    EXPECT_EQ(got["meshes"][0]["morphTargets"], 17) << mode;
+    EXPECT_EQ(got["animations"][0]["duration"], 60) << mode;
+  }
+}
+
+}  // namespace
+}  // namespace iface
