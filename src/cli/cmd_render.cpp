@@ -113,7 +113,8 @@ int runRender(int argc, char** argv) {
             "Color nodes, ImageTexture and PixelTexture, back faces culled for solid geometry, and\n"
             "supersampled edges. The input is a rig when it starts with the rig magic bytes \"IFRIG\"\n"
             "(or ends in .rig); a rig is drawn posed (all weights 0 give the canonical face) and\n"
-            "framed on its canonical face, so poses of one rig line up. The same input and options\n"
+            "framed on its canonical face and the pose together, so small expressions line up with\n"
+            "the canonical face and a turned head stays in the picture. The same input and options\n"
             "give the same pixels. Progress is shown on stderr when it is a terminal.\n"
             "Views (fitted to the scene's bounding box): front from +Z looking down -Z (the default\n"
             "Viewpoint's direction), left from -X, right from +X, top from +Y (-Z up), three-quarter\n"
@@ -144,10 +145,16 @@ int runRender(int argc, char** argv) {
     if (!weightsFromArgs(args, *rig, w)) return kExitUsage;
     owned = rig->poseScene(w);
     scene = owned.get();
-    // Frame the canonical face, so every pose of the rig is seen from the same place.
+    // Frame the canonical face and the pose together: small expressions keep the canonical
+    // face's framing, and a turned head stays in the picture.
     if (ro.view != View::kViewpoint) {
       DiagnosticSink quiet;
       Bounds box = sceneBounds(rig->canonicalScene(), quiet);
+      Bounds posed = sceneBounds(*scene, quiet);
+      if (posed.valid) {
+        box.add(posed.lo);
+        box.add(posed.hi);
+      }
       ro.camera = frameCamera(box, ro.view, static_cast<float>(ro.width) / static_cast<float>(ro.height),
                               ro.field_of_view, ro.frame_margin);
     }

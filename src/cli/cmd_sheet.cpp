@@ -40,8 +40,8 @@ int runSheet(int argc, char** argv) {
   Args args("sheet", "RIG -o OUT.png [--size TILE_WxH] [--columns N] [--weight W]",
             "Draws a contact sheet of a face rig: a first tile with the canonical face, then one tile\n"
             "per expression at weight 1 (or W), in the rig's order, each labelled with its name.\n"
-            "Every tile is framed on the canonical face, so expressions compare at a glance (head\n"
-            "rotations turn within the frame). Progress is shown on stderr when it is a terminal.\n"
+            "Every tile is seen from the same camera, framed on all the tiles' poses together, so\n"
+            "expressions compare at a glance. Progress is shown on stderr when it is a terminal.\n"
             "Exit status: 0 when the sheet was written, 1 on an input or output error, 2 on a usage\n"
             "error.",
             opts);
@@ -96,10 +96,25 @@ int runSheet(int argc, char** argv) {
     return args.usageError("the sheet would be " + std::to_string(sheet_w) + "x" + std::to_string(sheet_h) +
                            " pixels; use smaller tiles or other --columns");
 
-  // One camera for every tile, framed on the canonical face.
+  // Every tile's pose, and one camera for all of them, framed on them all.
+  std::vector<std::unique_ptr<Scene>> posed;
+  {
+    std::vector<float> w(names.size(), 0.0f);
+    for (std::size_t t = 0; t < tiles; ++t) {
+      std::fill(w.begin(), w.end(), 0.0f);
+      if (t > 0) w[t - 1] = static_cast<float>(weight);
+      posed.push_back(rig->poseScene(w));
+    }
+  }
   if (ro.view != View::kViewpoint) {
     DiagnosticSink quiet;
-    Bounds box = sceneBounds(rig->canonicalScene(), quiet);
+    Bounds box;
+    for (const auto& s : posed) {
+      Bounds b = sceneBounds(*s, quiet);
+      if (!b.valid) continue;
+      box.add(b.lo);
+      box.add(b.hi);
+    }
     ro.camera = frameCamera(box, ro.view, static_cast<float>(ro.width) / static_cast<float>(ro.height),
                             ro.field_of_view, ro.frame_margin);
   }
@@ -108,18 +123,14 @@ int runSheet(int argc, char** argv) {
 
   Image sheet(static_cast<int>(sheet_w), static_cast<int>(sheet_h), kSheetColor);
   DiagnosticSink rsink;
-  std::vector<float> w(names.size(), 0.0f);
   {
     Progress progress("sheet", "tile", tiles);
     for (std::size_t t = 0; t < tiles; ++t) {
       std::string label = t == 0 ? "canonical" : names[t - 1];
       progress.step(t + 1, label);
-      std::fill(w.begin(), w.end(), 0.0f);
-      if (t > 0) w[t - 1] = static_cast<float>(weight);
-      auto posed = rig->poseScene(w);
       // Diagnostics repeat tile after tile (the same face); keep the first tile's.
       DiagnosticSink tile_sink;
-      Image tile = renderScene(*posed, ro, tile_sink);
+      Image tile = renderScene(*posed[t], ro, tile_sink);
       if (t == 0) rsink.append(tile_sink);
       const int x = kGap + static_cast<int>(t % cols) * (ro.width + kGap);
       const int y = kGap + static_cast<int>(t / cols) * (ro.height + label_h + kGap);
