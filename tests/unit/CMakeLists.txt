@@ -33,3 +33,9 @@ iface_add_gtest(rig_test
 iface_add_gtest(render_test
   SOURCES render/render_test.cpp
   DEPS iface_render iface_vrml97 LABELS rig)
+
+iface_add_gtest(sample_head_test
+  SOURCES samples/sample_head_test.cpp
+  DEPS iface_rig iface_vrml97 LABELS rig)
+target_compile_definitions(sample_head_test PRIVATE IFACE_MAKE_HEAD="$<TARGET_FILE:make_head>")
+add_dependencies(sample_head_test make_head iface)
