@@ -39,3 +39,12 @@ iface_add_gtest(sample_head_test
   DEPS iface_rig iface_vrml97 LABELS rig)
 target_compile_definitions(sample_head_test PRIVATE IFACE_MAKE_HEAD="$<TARGET_FILE:make_head>")
 add_dependencies(sample_head_test make_head iface)
+
+iface_add_gtest(bake_test
+  SOURCES bake/bake_test.cpp
+  DEPS iface_bake iface_scene LABELS rig)
+
+iface_add_gtest(render_cli_test
+  SOURCES render/render_cli_test.cpp
+  DEPS iface_render LABELS rig)
+add_dependencies(render_cli_test iface sample_head)
