@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "exporters/gltf/gltf.h"
+#include "iface/bake/reduce.h"
 #include "iface/geom/mesh.h"
 
 namespace iface::gltf_detail {
@@ -97,13 +98,5 @@ bool dracoCompress(Builder& b, tinygltf::Primitive& prim, const TriMesh& m, Diag
 // Re-encodes the finished model's buffer views with meshoptimizer (EXT_meshopt_compression) and
 // quantizes attributes (KHR_mesh_quantization). Defined in meshopt.cpp.
 bool meshoptCompress(Builder& b, DiagnosticSink& sink);
-
-// Keyframe reduction (reduce.cpp): indices of the frames to keep so that linear interpolation
-// between kept frames stays within `tolerance` of every frame, for `components` values per frame.
-std::vector<std::size_t> reduceLinear(const std::vector<float>& values, std::size_t frames, std::size_t components,
-                                      double tolerance);
-// The same for unit quaternions (x, y, z, w per frame) under spherical interpolation; tolerance
-// in radians.
-std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::size_t frames, double tolerance);
 
 }  // namespace iface::gltf_detail

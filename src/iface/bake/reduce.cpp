@@ -2,9 +2,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "exporters/gltf/builder.h"
+#include "iface/bake/reduce.h"
 
-namespace iface::gltf_detail {
+namespace iface {
 
 // Greedy, from each kept key as far as a straight line can reach: the line from the kept value
 // v_i to a candidate end v_c stays within `tolerance` of every sample between them exactly when
@@ -71,7 +71,13 @@ Q slerp(const Q& a, Q b, double u) {
   double l = std::sqrt(dotq(r, r));
   return {r.x / l, r.y / l, r.z / l, r.w / l};
 }
-double angleBetween(const Q& a, const Q& b) { return 2 * std::acos(std::min(1.0, std::fabs(dotq(a, b)))); }
+// 2 atan2(|a - b|, |a + b|) (b on a's side): well conditioned for small angles, unlike acos of the
+// dot product, whose rounding alone would look like 1e-3 rad between float quaternions.
+double angleBetween(const Q& a, Q b) {
+  if (dotq(a, b) < 0) b = {-b.x, -b.y, -b.z, -b.w};
+  Q d{a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w}, s{a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w};
+  return 2 * std::atan2(std::sqrt(dotq(d, d)), std::sqrt(dotq(s, s)));
+}
 }  // namespace
 
 std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::size_t frames, double tolerance) {
@@ -95,4 +101,4 @@ std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::s
   return keep;
 }
 
-}  // namespace iface::gltf_detail
+}  // namespace iface

@@ -1,0 +1,110 @@
+// Keyframe reduction and the VRML interpolator reference, by hand and against brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "iface/bake/reduce.h"
+#include "iface/scene/interpolate.h"
+
+namespace iface {
+namespace {
+
+// Brute force: every frame within tol of the line between the kept keys around it.
+double worstError(const std::vector<float>& v, std::size_t comps, const std::vector<std::size_t>& keep) {
+  double worst = 0;
+  for (std::size_t k = 0; k + 1 < keep.size(); ++k)
+    for (std::size_t f = keep[k]; f <= keep[k + 1]; ++f) {
+      double u = static_cast<double>(f - keep[k]) / static_cast<double>(keep[k + 1] - keep[k]);
+      for (std::size_t c = 0; c < comps; ++c) {
+        double a = v[keep[k] * comps + c], b = v[keep[k + 1] * comps + c];
+        worst = std::max(worst, std::fabs(a + (b - a) * u - v[f * comps + c]));
+      }
+    }
+  return worst;
+}
+
+TEST(Reduce, StraightLinesNeedTwoKeysCornersThree) {
+  std::vector<float> ramp;
+  for (int f = 0; f < 100; ++f) ramp.push_back(0.01f * f);
+  EXPECT_EQ(reduceLinear(ramp, 100, 1, 1e-6), (std::vector<std::size_t>{0, 99}));
+  std::vector<float> tent;  // up for 50 frames, down for 50
+  for (int f = 0; f < 101; ++f) tent.push_back(f <= 50 ? f : 100 - f);
+  EXPECT_EQ(reduceLinear(tent, 101, 1, 1e-6), (std::vector<std::size_t>{0, 50, 100}));
+  // Two components: the second has its corner elsewhere; both corners are kept.
+  std::vector<float> two;
+  for (int f = 0; f < 101; ++f) {
+    two.push_back(f <= 50 ? f : 100 - f);
+    two.push_back(f <= 30 ? 0 : f - 30);
+  }
+  EXPECT_EQ(reduceLinear(two, 101, 2, 1e-6), (std::vector<std::size_t>{0, 30, 50, 100}));
+  std::vector<float> one = {5};
+  EXPECT_EQ(reduceLinear(one, 1, 1, 0.1), (std::vector<std::size_t>{0}));
+}
+
+TEST(Reduce, RandomCurvesStayWithinTolerance) {
+  std::mt19937 rng(11);
+  std::normal_distribution<float> step(0, 0.01f);
+  for (int round = 0; round < 20; ++round) {
+    std::size_t frames = 300, comps = 1 + round % 5;
+    std::vector<float> v(frames * comps);
+    for (std::size_t c = 0; c < comps; ++c) {
+      float x = 0;
+      for (std::size_t f = 0; f < frames; ++f) v[f * comps + c] = x += step(rng);
+    }
+    for (double tol : {0.0, 0.001, 0.01, 0.1}) {
+      auto keep = reduceLinear(v, frames, comps, tol);
+      EXPECT_EQ(keep.front(), 0u);
+      EXPECT_EQ(keep.back(), frames - 1);
+      EXPECT_LE(worstError(v, comps, keep), tol + 1e-6) << tol;
+      if (tol == 0.0) {
+        EXPECT_GT(keep.size(), frames / 2);
+      }
+      if (tol == 0.1) {
+        EXPECT_LT(keep.size(), frames / 5);
+      }
+    }
+  }
+}
+
+TEST(Reduce, Rotations) {
+  // A steady turn about Y: slerp between the ends is exact, so two keys.
+  std::vector<float> q;
+  for (int f = 0; f < 50; ++f) {
+    double a = 0.02 * f;
+    q.insert(q.end(), {0, static_cast<float>(std::sin(a / 2)), 0, static_cast<float>(std::cos(a / 2))});
+  }
+  EXPECT_EQ(reduceRotations(q, 50, 1e-5), (std::vector<std::size_t>{0, 49}));
+  // Turn then stop at frame 25: the corner is kept.
+  std::vector<float> r;
+  for (int f = 0; f < 50; ++f) {
+    double a = 0.02 * std::min(f, 25);
+    r.insert(r.end(), {0, static_cast<float>(std::sin(a / 2)), 0, static_cast<float>(std::cos(a / 2))});
+  }
+  EXPECT_EQ(reduceRotations(r, 50, 1e-5), (std::vector<std::size_t>{0, 25, 49}));
+}
+
+TEST(Interpolators, LinearOrientationAndTime) {
+  // Clause 4.6.8: clamped outside the keys, linear inside.
+  std::vector<float> key = {0, 0.5f, 1}, kv = {0, 10, 20, 30, 40, 40};
+  EXPECT_EQ(interpolateLinear(key, kv, 2, -1), (std::vector<float>{0, 10}));
+  EXPECT_EQ(interpolateLinear(key, kv, 2, 0.25f), (std::vector<float>{10, 20}));
+  EXPECT_EQ(interpolateLinear(key, kv, 2, 0.75f), (std::vector<float>{30, 35}));  // halfway from (20,30) to (40,40)
+  EXPECT_EQ(interpolateLinear(key, kv, 2, 2), (std::vector<float>{40, 40}));
+  // Halfway between 0 and 90 degrees about Z: 45 degrees.
+  auto r = interpolateOrientation({0, 1}, {0, 0, 1, 0, 0, 0, 1, 1.5707963f}, 0.5f);
+  EXPECT_NEAR(r[2], 1, 1e-6);
+  EXPECT_NEAR(r[3], 0.785398f, 1e-6);
+  // The shortest arc: from +170 to -170 degrees goes through 180.
+  auto s = interpolateOrientation({0, 1}, {0, 0, 1, 2.9670597f, 0, 0, 1, -2.9670597f}, 0.5f);
+  EXPECT_NEAR(std::fabs(s[3]), 3.1415927f, 1e-5);
+  // TimeSensor (clause 6.50): cycle 2 s, started at 1 s.
+  EXPECT_EQ(timeSensorFraction(0.5, 1, 2, true), 0.0f);
+  EXPECT_FLOAT_EQ(timeSensorFraction(2.0, 1, 2, true), 0.5f);
+  EXPECT_FLOAT_EQ(timeSensorFraction(3.0, 1, 2, true), 1.0f);  // a cycle's end gives 1
+  EXPECT_FLOAT_EQ(timeSensorFraction(3.5, 1, 2, true), 0.25f);
+  EXPECT_FLOAT_EQ(timeSensorFraction(4.0, 1, 2, false), 1.0f);  // not looping: stays at the end
+}
+
+}  // namespace
+}  // namespace iface
