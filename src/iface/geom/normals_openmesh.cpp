@@ -1,6 +1,7 @@
 // Crease-angle normals computed on OpenMesh's half-edge structure (the rig recomputes posed
 // normals this way; tests compare it with creaseNormals in ifs.cpp).
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 #include <cmath>
 
@@ -14,6 +15,13 @@ using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
 
 bool creaseNormalsOpenMesh(const std::vector<Vec3>& points, const std::vector<std::vector<std::int32_t>>& faces,
                            float crease_angle, bool ccw, std::vector<Vec3>& out) {
+  // OpenMesh reports a face it cannot add ("complex edge") on its error stream; a refused mesh
+  // is an expected outcome here (the caller falls back), so that stream stays quiet.
+  static const bool quiet = [] {
+    omerr().disable();
+    return true;
+  }();
+  (void)quiet;
   out.clear();
   PolyMesh mesh;
   std::vector<PolyMesh::VertexHandle> vh;
