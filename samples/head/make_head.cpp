@@ -204,6 +204,21 @@ void orientOutward(Mesh& m, const Vec3& inside) {
     for (auto& f : m.faces) std::reverse(f.begin(), f.end());
 }
 
+// Turns every face of a closed mesh (built with one consistent winding) so its signed volume is
+// positive, that is, its normals point out.
+void orientClosed(Mesh& m) {
+  double volume = 0;
+  for (const auto& f : m.faces)
+    for (std::size_t k = 1; k + 1 < f.size(); ++k) {
+      const Vec3& a = m.points[static_cast<std::size_t>(f[0])];
+      const Vec3& b = m.points[static_cast<std::size_t>(f[k])];
+      const Vec3& c = m.points[static_cast<std::size_t>(f[k + 1])];
+      volume += dot(a, cross(b, c));
+    }
+  if (volume < 0)
+    for (auto& f : m.faces) std::reverse(f.begin(), f.end());
+}
+
 // Quads over a grid of rows x cols points; wrap joins the last column to the first.
 void gridFaces(Mesh& m, int base, int rows, int cols, bool wrap) {
   const int ccount = wrap ? cols : cols - 1;
@@ -428,23 +443,7 @@ Mesh makeLip(const std::vector<Vec3>& line, int upper) {
   gridFaces(m, 1, n_along - 1, n_round, true);
   const int base = 1 + (n_along - 2) * n_round;
   for (int k = 0; k < n_round; ++k) m.faces.push_back({last, base + k, base + (k + 1) % n_round});
-  // Orient each face outward from the tube's own axis.
-  for (auto& fc : m.faces) {
-    Vec3 c, n;
-    for (std::size_t k = 0; k < fc.size(); ++k) {
-      const Vec3& a = m.points[static_cast<std::size_t>(fc[k])];
-      const Vec3& b = m.points[static_cast<std::size_t>(fc[(k + 1) % fc.size()])];
-      n += cross(a, b);
-      c += a;
-    }
-    c = c / static_cast<float>(fc.size());
-    Vec3 axis = mouthAt(line, c.x);
-    axis.y += 0.045f * static_cast<float>(upper);
-    axis.z -= 0.02f;
-    Vec3 out = c - axis;
-    out.x = 0;
-    if (dot(n, out) < 0) std::reverse(fc.begin(), fc.end());
-  }
+  orientClosed(m);
   m.side.assign(m.points.size(), static_cast<std::int8_t>(upper));
   return m;
 }
@@ -488,11 +487,12 @@ Mesh makeEllipsoid(const std::string& name, const Vec3& c, const Vec3& r, int ri
   }
   m.points.push_back(c - Vec3{0, r.y, 0});
   const int last = static_cast<int>(m.points.size()) - 1;
-  for (int i = 0; i < segs; ++i) m.faces.push_back({0, 1 + i, 1 + (i + 1) % segs});
+  // The pole fans run against the neighbouring ring's grid edges, so the winding is consistent.
+  for (int i = 0; i < segs; ++i) m.faces.push_back({0, 1 + (i + 1) % segs, 1 + i});
   gridFaces(m, 1, rings - 1, segs, true);
   const int base = 1 + (rings - 2) * segs;
-  for (int i = 0; i < segs; ++i) m.faces.push_back({last, base + (i + 1) % segs, base + i});
-  orientOutward(m, c);
+  for (int i = 0; i < segs; ++i) m.faces.push_back({last, base + i, base + (i + 1) % segs});
+  orientClosed(m);
   m.side.assign(m.points.size(), 0);
   return m;
 }
@@ -535,7 +535,7 @@ Mesh makeEyeball(const std::string& name) {
     m.faces.push_back({last, base + (i + 1) % segs, base + i});
     m.color_index.push_back(0);
   }
-  orientOutward(m, {0, 0, 0});
+  orientClosed(m);
   m.side.assign(m.points.size(), 0);
   return m;
 }
@@ -610,31 +610,15 @@ Mesh makeBrow(const std::string& name, float side, Vec3& pivot) {
     }
   }
   gridFaces(m, 0, n_along, n_round, true);
-  // Close both ends with a polygon.
+  // Close both ends with a polygon, wound against the rings' own edges.
   std::vector<std::int32_t> a_end, b_end;
   for (int k = 0; k < n_round; ++k) {
-    a_end.push_back(k);
-    b_end.push_back((n_along - 1) * n_round + (n_round - 1 - k));
+    a_end.push_back(n_round - 1 - k);
+    b_end.push_back((n_along - 1) * n_round + k);
   }
   m.faces.push_back(a_end);
   m.faces.push_back(b_end);
-  // Orient each face away from the spine.
-  for (std::size_t f = 0; f < m.faces.size(); ++f) {
-    auto& fc = m.faces[f];
-    Vec3 c, nn;
-    for (std::size_t k = 0; k < fc.size(); ++k) {
-      const Vec3& a = m.points[static_cast<std::size_t>(fc[k])];
-      const Vec3& b = m.points[static_cast<std::size_t>(fc[(k + 1) % fc.size()])];
-      nn += cross(a, b);
-      c += a;
-    }
-    c = c / static_cast<float>(fc.size());
-    Vec3 s = spine[std::min<std::size_t>(spine.size() - 1, static_cast<std::size_t>(fc[0] / n_round))];
-    Vec3 out = c - s;
-    if (f >= m.faces.size() - 2)
-      out = (f == m.faces.size() - 2) ? spine[0] - spine[1] : spine.back() - spine[spine.size() - 2];
-    if (dot(nn, out) < 0) std::reverse(fc.begin(), fc.end());
-  }
+  orientClosed(m);
   m.side.assign(m.points.size(), 0);
   return m;
 }
@@ -667,7 +651,7 @@ Mesh makeEar(const std::string& name, float side) {
       m.points.push_back(centre + back_dir * (ru * rr * ca + 0.02f) + up * (rv * rr * sa) + out_dir * (0.015f + lift));
     }
   }
-  for (int i = 0; i < n_a; ++i) m.faces.push_back({0, 1 + i, 1 + (i + 1) % n_a});
+  for (int i = 0; i < n_a; ++i) m.faces.push_back({0, 1 + (i + 1) % n_a, 1 + i});
   gridFaces(m, 1, n_r, n_a, true);
   orientOutward(m, centre - out_dir * 0.3f);
   m.side.assign(m.points.size(), 0);

@@ -157,6 +157,32 @@ TEST(SampleHead, SizeAndNames) {
   EXPECT_GT(left->translation.x, 0);
 }
 
+TEST(SampleHead, EveryMeshIsConsistentlyWound) {
+  // Each directed edge is used by at most one face: neighbouring faces agree on their winding and
+  // no edge is shared by three faces (what OpenMesh needs to take the mesh whole).
+  int meshes = 0;
+  forEachNode(head().canonical->root, false, [&](Node* n) {
+    if (n->type->name != "IndexedFaceSet") return;
+    ++meshes;
+    std::map<std::pair<int, int>, int> directed;
+    std::vector<int> face;
+    auto flush = [&] {
+      for (std::size_t k = 0; k < face.size(); ++k) ++directed[{face[k], face[(k + 1) % face.size()]}];
+      face.clear();
+    };
+    for (std::int32_t v : n->value("coordIndex").ints()) {
+      if (v < 0)
+        flush();
+      else
+        face.push_back(v);
+    }
+    flush();
+    for (const auto& [edge, count] : directed)
+      EXPECT_EQ(count, 1) << n->loc.line << ": edge " << edge.first << "-" << edge.second;
+  });
+  EXPECT_EQ(meshes, 17);
+}
+
 TEST(SampleHead, EyeMovementsAreRigidRotationsOfBothEyes) {
   for (const char* n : {"eyes_up", "eyes_left"}) {
     const Expression& e = expr(n);
