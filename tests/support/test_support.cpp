@@ -31,7 +31,11 @@ bool runningInCi() {
 }
 
 std::string tempDir(const std::string& name) {
-  fs::path p = fs::path(binaryDir()) / "test-tmp" / name;
+  // ctest runs test cases in parallel processes: each case gets its own folder.
+  std::string owner;
+  if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info())
+    owner = std::string(info->test_suite_name()) + "." + info->name() + "/";
+  fs::path p = fs::path(binaryDir()) / "test-tmp" / (owner + name);
   std::error_code ec;
   fs::remove_all(p, ec);
   fs::create_directories(p);

@@ -2,30 +2,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <unordered_map>
 
 #include "iface/geom/mesh.h"
 #include "iface/scene/node.h"
 
 namespace iface {
-
-namespace {
-
-// Newell's method: the polygon's normal scaled by twice its area (exact for planar polygons,
-// robust for slightly non-planar ones).
-Vec3 newell(const std::vector<Vec3>& pts, const std::vector<std::int32_t>& face) {
-  Vec3 n;
-  for (std::size_t i = 0; i < face.size(); ++i) {
-    const Vec3& a = pts[static_cast<std::size_t>(face[i])];
-    const Vec3& b = pts[static_cast<std::size_t>(face[(i + 1) % face.size()])];
-    n.x += (a.y - b.y) * (a.z + b.z);
-    n.y += (a.z - b.z) * (a.x + b.x);
-    n.z += (a.x - b.x) * (a.y + b.y);
-  }
-  return n;
-}
-
-}  // namespace
 
 std::vector<std::vector<std::int32_t>> splitFaces(const std::vector<std::int32_t>& coord_index) {
   std::vector<std::vector<std::int32_t>> faces;
@@ -42,40 +23,87 @@ std::vector<std::vector<std::int32_t>> splitFaces(const std::vector<std::int32_t
   return faces;
 }
 
-std::vector<Vec3> creaseNormals(const std::vector<Vec3>& points, const std::vector<std::vector<std::int32_t>>& faces,
-                                float crease_angle, bool ccw) {
-  std::vector<Vec3> face_n(faces.size());  // area-weighted
-  std::vector<Vec3> face_u(faces.size());  // unit
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    face_n[f] = newell(points, faces[f]) * (ccw ? 0.5f : -0.5f);
+namespace {
+
+// Polygons stored flat: the corners of face f are idx[start[f] .. start[f+1]).
+struct FlatFaces {
+  std::vector<std::int32_t> idx;
+  std::vector<std::uint32_t> start{0};
+  std::size_t count() const { return start.size() - 1; }
+  std::size_t size(std::size_t f) const { return start[f + 1] - start[f]; }
+  const std::int32_t* face(std::size_t f) const { return idx.data() + start[f]; }
+};
+
+// Newell's method: the polygon's normal scaled by twice its area (exact for planar polygons,
+// robust for slightly non-planar ones).
+Vec3 newellFlat(const std::vector<Vec3>& pts, const std::int32_t* face, std::size_t n) {
+  Vec3 nrm;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& a = pts[static_cast<std::size_t>(face[i])];
+    const Vec3& b = pts[static_cast<std::size_t>(face[(i + 1) % n])];
+    nrm.x += (a.y - b.y) * (a.z + b.z);
+    nrm.y += (a.z - b.z) * (a.x + b.x);
+    nrm.z += (a.x - b.x) * (a.y + b.y);
+  }
+  return nrm;
+}
+
+// Clause 6.23 creaseAngle: a corner of face f at point v averages (area-weighted) the normals of
+// the faces around v whose angle to f is below the crease angle. Faces around each point are
+// kept in one flat array (compressed rows), so large meshes cost no allocation per point.
+void creaseNormalsFlat(const std::vector<Vec3>& points, const FlatFaces& faces, float crease_angle, bool ccw,
+                       std::vector<Vec3>& out) {
+  const std::size_t nf = faces.count();
+  std::vector<Vec3> face_n(nf), face_u(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    face_n[f] = newellFlat(points, faces.face(f), faces.size(f)) * (ccw ? 0.5f : -0.5f);
     face_u[f] = normalize(face_n[f]);
   }
-  // Faces around each point.
-  std::vector<std::vector<std::uint32_t>> around(points.size());
-  for (std::size_t f = 0; f < faces.size(); ++f)
-    for (std::int32_t v : faces[f]) {
-      auto& list = around[static_cast<std::size_t>(v)];
-      if (list.empty() || list.back() != f) list.push_back(static_cast<std::uint32_t>(f));
-    }
+  std::vector<std::uint32_t> row(points.size() + 1, 0);
+  for (std::int32_t v : faces.idx) ++row[static_cast<std::size_t>(v) + 1];
+  for (std::size_t i = 1; i < row.size(); ++i) row[i] += row[i - 1];
+  std::vector<std::uint32_t> around(faces.idx.size());
+  std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (std::size_t k = 0; k < faces.size(f); ++k) around[fill[static_cast<std::size_t>(faces.face(f)[k])]++] = static_cast<std::uint32_t>(f);
   const float cos_crease = std::cos(crease_angle);
-  std::vector<Vec3> out;
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    for (std::int32_t v : faces[f]) {
+  out.clear();
+  out.reserve(faces.idx.size());
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::int32_t* face = faces.face(f);
+    for (std::size_t k = 0; k < faces.size(f); ++k) {
+      std::size_t v = static_cast<std::size_t>(face[k]);
       Vec3 sum;
-      for (std::uint32_t g : around[static_cast<std::size_t>(v)]) {
-        // Smooth across g when the angle between the faces is below the crease angle (or it is f).
+      std::uint32_t prev = ~0u;
+      for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) {
+        std::uint32_t g = around[i];
+        if (g == prev) continue;  // a face that uses the point twice counts once
+        prev = g;
         if (g == f || dot(face_u[f], face_u[g]) > cos_crease) sum += face_n[g];
       }
       Vec3 n = normalize(sum);
       if (length(n) == 0) n = face_u[f];
-      if (length(n) == 0) {  // a degenerate face: any neighbour's normal, else +Z
+      if (length(n) == 0) {  // a degenerate face: its neighbours' normal, else +Z
         Vec3 all;
-        for (std::uint32_t g : around[static_cast<std::size_t>(v)]) all += face_n[g];
+        for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) all += face_n[around[i]];
         n = length(all) > 0 ? normalize(all) : Vec3{0, 0, 1};
       }
       out.push_back(n);
     }
   }
+}
+
+}  // namespace
+
+std::vector<Vec3> creaseNormals(const std::vector<Vec3>& points, const std::vector<std::vector<std::int32_t>>& faces,
+                                float crease_angle, bool ccw) {
+  FlatFaces flat;
+  for (const auto& f : faces) {
+    flat.idx.insert(flat.idx.end(), f.begin(), f.end());
+    flat.start.push_back(static_cast<std::uint32_t>(flat.idx.size()));
+  }
+  std::vector<Vec3> out;
+  creaseNormalsFlat(points, flat, crease_angle, ccw, out);
   return out;
 }
 
@@ -153,15 +181,6 @@ struct VertexKey {
     return coord == o.coord && std::memcmp(n, o.n, sizeof n) == 0 && color == o.color && tc == o.tc;
   }
 };
-struct VertexKeyHash {
-  std::size_t operator()(const VertexKey& k) const {
-    std::uint32_t b[3];
-    std::memcpy(b, k.n, sizeof b);
-    std::size_t h = k.coord * 0x9E3779B1u;
-    for (std::uint32_t x : b) h = (h ^ x) * 0x100000001B3ull;
-    return h ^ (static_cast<std::size_t>(k.color) * 31 + static_cast<std::size_t>(k.tc));
-  }
-};
 
 }  // namespace
 
@@ -176,20 +195,23 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
   std::vector<Vec3> points = opts.points_override ? *opts.points_override : vec3s(coord->value("point"));
   const auto& ci = ifs.value("coordIndex").ints();
 
-  // Faces, with the coordIndex position of each corner (per-vertex index arrays follow it).
-  std::vector<std::vector<std::int32_t>> faces;
-  std::vector<std::vector<std::size_t>> corner_pos;
+  // Faces, flat, with the coordIndex position of each corner (per-vertex index arrays follow it).
+  FlatFaces faces;
+  std::vector<std::uint32_t> corner_pos;
+  faces.idx.reserve(ci.size());
+  corner_pos.reserve(ci.size());
   {
-    std::vector<std::int32_t> cur;
-    std::vector<std::size_t> pos;
+    std::size_t begin = 0;
     bool bad = false;
     auto flush = [&]() {
-      if (!bad && cur.size() >= 3) {
-        faces.push_back(cur);
-        corner_pos.push_back(pos);
+      std::size_t n = faces.idx.size() - begin;
+      if (bad || n < 3) {
+        faces.idx.resize(begin);
+        corner_pos.resize(begin);
+      } else {
+        faces.start.push_back(static_cast<std::uint32_t>(faces.idx.size()));
       }
-      cur.clear();
-      pos.clear();
+      begin = faces.idx.size();
       bad = false;
     };
     for (std::size_t i = 0; i < ci.size(); ++i) {
@@ -203,11 +225,13 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
                                     ") is past the " + std::to_string(points.size()) + " points; the face is dropped");
         bad = true;
       }
-      cur.push_back(ci[i]);
-      pos.push_back(i);
+      faces.idx.push_back(ci[i]);
+      corner_pos.push_back(static_cast<std::uint32_t>(i));
     }
     flush();
   }
+  const std::size_t nf = faces.count();
+  const std::size_t ncorners = faces.idx.size();
 
   // Normals, one per corner.
   std::vector<Vec3> corner_normals;
@@ -217,25 +241,27 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
     std::vector<Vec3> vectors = opts.normals_override ? *opts.normals_override : vec3s(normal->value("vector"));
     const auto& ni = ifs.value("normalIndex").ints();
     bool warned = false;
-    auto pick = [&](std::int64_t k) -> Vec3 {
-      if (k >= 0 && static_cast<std::size_t>(k) < vectors.size()) return normalize(vectors[static_cast<std::size_t>(k)]);
-      if (!warned) sink.warning(ifs.loc, "IndexedFaceSet: normal index " + std::to_string(k) + " is out of range");
-      warned = true;
-      return {0, 0, 1};
-    };
-    for (std::size_t f = 0; f < faces.size(); ++f)
-      for (std::size_t k = 0; k < faces[f].size(); ++k) {
+    corner_normals.reserve(ncorners);
+    for (std::size_t f = 0; f < nf; ++f)
+      for (std::size_t c = faces.start[f]; c < faces.start[f + 1]; ++c) {
         std::int64_t idx;
-        if (npv) idx = ni.empty() ? faces[f][k] : (corner_pos[f][k] < ni.size() ? ni[corner_pos[f][k]] : -1);
+        if (npv) idx = ni.empty() ? faces.idx[c] : (corner_pos[c] < ni.size() ? ni[corner_pos[c]] : -1);
         else idx = ni.empty() ? static_cast<std::int64_t>(f) : (f < ni.size() ? ni[f] : -1);
-        corner_normals.push_back(pick(idx));
+        if (idx >= 0 && static_cast<std::size_t>(idx) < vectors.size()) {
+          corner_normals.push_back(normalize(vectors[static_cast<std::size_t>(idx)]));
+        } else {
+          if (!warned) sink.warning(ifs.loc, "IndexedFaceSet: normal index " + std::to_string(idx) + " is out of range");
+          warned = true;
+          corner_normals.push_back({0, 0, 1});
+        }
       }
   } else if (npv) {
-    corner_normals = creaseNormals(points, faces, crease, ccw);
+    creaseNormalsFlat(points, faces, crease, ccw, corner_normals);
   } else {
-    for (const auto& face : faces) {
-      Vec3 n = normalize(newell(points, face) * (ccw ? 1.0f : -1.0f));
-      for (std::size_t k = 0; k < face.size(); ++k) corner_normals.push_back(n);
+    corner_normals.reserve(ncorners);
+    for (std::size_t f = 0; f < nf; ++f) {
+      Vec3 n = normalize(newellFlat(points, faces.face(f), faces.size(f)) * (ccw ? 1.0f : -1.0f));
+      for (std::size_t k = 0; k < faces.size(f); ++k) corner_normals.push_back(n);
     }
   }
 
@@ -246,10 +272,11 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
     palette = vec3s(color->value("color"));
     const auto& cix = ifs.value("colorIndex").ints();
     const bool cpv = ifs.value("colorPerVertex").asBool();
-    for (std::size_t f = 0; f < faces.size(); ++f)
-      for (std::size_t k = 0; k < faces[f].size(); ++k) {
+    corner_color.reserve(ncorners);
+    for (std::size_t f = 0; f < nf; ++f)
+      for (std::size_t c = faces.start[f]; c < faces.start[f + 1]; ++c) {
         std::int64_t idx;
-        if (cpv) idx = cix.empty() ? faces[f][k] : (corner_pos[f][k] < cix.size() ? cix[corner_pos[f][k]] : -1);
+        if (cpv) idx = cix.empty() ? faces.idx[c] : (corner_pos[c] < cix.size() ? cix[corner_pos[c]] : -1);
         else idx = cix.empty() ? static_cast<std::int64_t>(f) : (f < cix.size() ? cix[f] : -1);
         if (idx < 0 || static_cast<std::size_t>(idx) >= palette.size()) idx = -1;
         corner_color.push_back(static_cast<std::int32_t>(idx));
@@ -263,12 +290,12 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
     const auto& f = tc->value("point").floats();
     for (std::size_t i = 0; i + 1 < f.size(); i += 2) tcs.push_back({f[i], f[i + 1]});
     const auto& ti = ifs.value("texCoordIndex").ints();
-    for (std::size_t fc = 0; fc < faces.size(); ++fc)
-      for (std::size_t k = 0; k < faces[fc].size(); ++k) {
-        std::int64_t idx = ti.empty() ? faces[fc][k] : (corner_pos[fc][k] < ti.size() ? ti[corner_pos[fc][k]] : -1);
-        if (idx < 0 || static_cast<std::size_t>(idx) >= tcs.size()) idx = -1;
-        corner_tc.push_back(static_cast<std::int32_t>(idx));
-      }
+    corner_tc.reserve(ncorners);
+    for (std::size_t c = 0; c < ncorners; ++c) {
+      std::int64_t idx = ti.empty() ? faces.idx[c] : (corner_pos[c] < ti.size() ? ti[corner_pos[c]] : -1);
+      if (idx < 0 || static_cast<std::size_t>(idx) >= tcs.size()) idx = -1;
+      corner_tc.push_back(static_cast<std::int32_t>(idx));
+    }
     m.explicit_texcoords = true;
   } else if (!points.empty()) {
     Vec3 lo = points[0], hi = points[0];
@@ -281,47 +308,72 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
     int order[3] = {0, 1, 2};
     std::stable_sort(order, order + 3, [&](int a, int b) { return size[a] > size[b]; });
     float s_size = size[order[0]] > 0 ? size[order[0]] : 1.0f;
+    tcs.reserve(points.size());
     for (const Vec3& p : points) tcs.push_back({(p[order[0]] - lo[order[0]]) / s_size, (p[order[1]] - lo[order[1]]) / s_size});
-    for (const auto& face : faces)
-      for (std::int32_t v : face) corner_tc.push_back(v);
+    corner_tc.assign(faces.idx.begin(), faces.idx.end());
   }
 
-  // Emit triangles, merging corners whose attributes all agree.
-  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> index_of;
-  std::size_t corner = 0;
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    const auto& face = faces[f];
-    std::vector<std::uint32_t> vid(face.size());
-    for (std::size_t k = 0; k < face.size(); ++k, ++corner) {
+  // Emit triangles, merging corners whose attributes all agree. The candidates for a corner are
+  // the vertices already made from its coordinate: a short chain per coordinate, no hashing.
+  std::vector<std::int32_t> chain_head(points.size(), -1);
+  struct Made {
+    VertexKey key;
+    std::int32_t next;
+  };
+  std::vector<Made> made;
+  made.reserve(points.size() + points.size() / 2);
+  m.positions.reserve(points.size());
+  m.normals.reserve(points.size());
+  m.source_coord.reserve(points.size());
+  m.corner_vertex.reserve(ncorners);
+  m.indices.reserve(ncorners * 2);
+  std::vector<std::uint32_t> vid;
+  std::vector<Vec3> pts;
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::size_t n = faces.size(f);
+    vid.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::size_t c = faces.start[f] + k;
       VertexKey key{};
-      key.coord = static_cast<std::uint32_t>(face[k]);
-      Vec3 n = corner_normals[corner];
-      key.n[0] = n.x;
-      key.n[1] = n.y;
-      key.n[2] = n.z;
-      key.color = corner_color.empty() ? -1 : corner_color[corner];
-      key.tc = corner_tc.empty() ? -1 : corner_tc[corner];
-      auto [it, fresh] = index_of.emplace(key, static_cast<std::uint32_t>(m.positions.size()));
-      if (fresh) {
+      key.coord = static_cast<std::uint32_t>(faces.idx[c]);
+      const Vec3 nv = corner_normals[c];
+      key.n[0] = nv.x;
+      key.n[1] = nv.y;
+      key.n[2] = nv.z;
+      key.color = corner_color.empty() ? -1 : corner_color[c];
+      key.tc = corner_tc.empty() ? -1 : corner_tc[c];
+      std::int32_t found = -1;
+      for (std::int32_t e = chain_head[key.coord]; e >= 0; e = made[static_cast<std::size_t>(e)].next)
+        if (made[static_cast<std::size_t>(e)].key == key) {
+          found = e;
+          break;
+        }
+      if (found < 0) {
+        found = static_cast<std::int32_t>(made.size());
+        made.push_back({key, chain_head[key.coord]});
+        chain_head[key.coord] = found;
         m.positions.push_back(points[key.coord]);
-        m.normals.push_back(n);
+        m.normals.push_back(nv);
         m.source_coord.push_back(key.coord);
         if (!palette.empty()) m.colors.push_back(key.color >= 0 ? palette[static_cast<std::size_t>(key.color)] : Vec3{1, 1, 1});
         if (!tcs.empty()) m.texcoords.push_back(key.tc >= 0 ? tcs[static_cast<std::size_t>(key.tc)] : std::array<float, 2>{0, 0});
       }
-      vid[k] = it->second;
-      m.corner_vertex.push_back(it->second);
+      // Vertices are numbered in the order they are made, which is the order of `made`.
+      vid[k] = static_cast<std::uint32_t>(found);
+      m.corner_vertex.push_back(vid[k]);
     }
-    std::vector<Vec3> pts(face.size());
-    for (std::size_t k = 0; k < face.size(); ++k) pts[k] = points[static_cast<std::size_t>(face[k])];
-    for (const auto& t : triangulatePolygon(pts, convex)) {
-      // Output triangles are counter-clockwise from the front: reverse clockwise (ccw FALSE) faces.
-      if (ccw) {
-        m.indices.insert(m.indices.end(), {vid[t[0]], vid[t[1]], vid[t[2]]});
-      } else {
-        m.indices.insert(m.indices.end(), {vid[t[0]], vid[t[2]], vid[t[1]]});
-      }
+    // Output triangles are counter-clockwise from the front: clockwise (ccw FALSE) faces reversed.
+    auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+      if (ccw) m.indices.insert(m.indices.end(), {vid[a], vid[b], vid[c]});
+      else m.indices.insert(m.indices.end(), {vid[a], vid[c], vid[b]});
+    };
+    if (n == 3 || convex) {
+      for (std::uint32_t i = 1; i + 1 < n; ++i) tri(0, i, i + 1);
+      continue;
     }
+    pts.resize(n);
+    for (std::size_t k = 0; k < n; ++k) pts[k] = points[static_cast<std::size_t>(faces.face(f)[k])];
+    for (const auto& t : triangulatePolygon(pts, convex)) tri(t[0], t[1], t[2]);
   }
   return m;
 }
