@@ -22,3 +22,8 @@ iface_add_bench(rig_bench rig_bench.cpp)
 target_link_libraries(rig_bench PRIVATE iface_rig)
 target_compile_definitions(rig_bench PRIVATE IFACE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(rig_bench iface)
+
+iface_add_bench(bake_bench bake_bench.cpp)
+target_link_libraries(bake_bench PRIVATE iface_gltf iface_anim_parsers)
+target_compile_definitions(bake_bench PRIVATE IFACE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(bake_bench iface)

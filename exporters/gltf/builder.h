@@ -66,6 +66,7 @@ class Builder {
   std::map<const Node*, int> material_of_appearance;
   std::map<std::string, int> texture_of_url;
   std::string base_dir;  // for texture urls
+  bool keep_corner_map = false;  // rig exports need TriMesh::corner_vertex
   std::size_t fallback_bytes = 0;  // meshopt: the size of the uncompressed fallback buffer
   // meshopt: the EXT_meshopt_compression object of each re-encoded view (tinygltf does not write
   // bufferView extensions, so finish() adds them to the JSON).

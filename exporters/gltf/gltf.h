@@ -26,6 +26,9 @@ struct GltfOptions {
   double translation_tolerance = 1e-5;
   double scale_tolerance = 1e-5;
   int segments = 32;  // tessellation of Sphere, Cylinder and Cone: segments around
+  // Write every morph target densely (no sparse accessors, zeros stored): what other exporters
+  // write; for comparisons (bench/bake_bench).
+  bool dense_targets = false;
 };
 
 // What an export did, for the command's report and the tests.

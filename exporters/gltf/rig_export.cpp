@@ -36,7 +36,7 @@ int targetAccessor(Builder& b, const std::vector<Vec3>& delta, bool with_bounds,
     lo = bounds(delta, false);
     hi = bounds(delta, true);
   }
-  if (nz.empty()) {
+  if (nz.empty() && !b.opts.dense_targets) {
     // No bufferView and no sparse: the accessor is all zeros.
     if (with_bounds) lo = hi = {0, 0, 0};
     return b.addAccessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, delta.size(), TINYGLTF_TYPE_VEC3, lo, hi);
@@ -44,7 +44,7 @@ int targetAccessor(Builder& b, const std::vector<Vec3>& delta, bool with_bounds,
   bool short_idx = delta.size() <= 65535;
   std::size_t sparse_bytes = nz.size() * ((short_idx ? 2 : 4) + 12);
   // Meshopt compresses whole buffer views; sparse views would compress poorly: keep dense there.
-  if (sparse_bytes < delta.size() * 12 && !b.opts.meshopt) {
+  if (sparse_bytes < delta.size() * 12 && !b.opts.meshopt && !b.opts.dense_targets) {
     std::vector<Vec3> values;
     values.reserve(nz.size());
     for (std::uint32_t i : nz) values.push_back(delta[i]);
@@ -115,6 +115,7 @@ using namespace gltf_detail;
 bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOptions& opts, std::string& out,
                GltfReport* report, DiagnosticSink& sink) {
   Builder b(opts, sink, report);
+  b.keep_corner_map = true;
   const Scene& canon = rig.canonicalScene();
   b.exportScene(canon);
   NodeKeys keys = computeNodeKeys(canon);

@@ -294,6 +294,8 @@ int Builder::exportTexture(const Node* tex) {
 
 bool Builder::addTriangles(tinygltf::Primitive& prim, const TriMesh& m, bool textured) {
   if (m.indices.empty()) return false;
+  // Room for this primitive's data at once (positions, normals, uvs, colours, indices).
+  bin.reserve(bin.size() + m.positions.size() * (12 + 12 + 8 + 12) + m.indices.size() * 4 + 64);
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes["POSITION"] = vec3Accessor(m.positions, TINYGLTF_TARGET_ARRAY_BUFFER, true);
   prim.attributes["NORMAL"] = vec3Accessor(m.normals, TINYGLTF_TARGET_ARRAY_BUFFER, false);
@@ -391,6 +393,8 @@ int Builder::exportShape(const Node* shape) {
   } else {
     MeshOptions mo;
     mo.segments = opts.segments;
+    mo.default_texcoords = textured;
+    mo.corner_map = keep_corner_map;
     if (!buildGeometry(*g, rec.tri, sink, mo)) {
       warnNotCarried(g, "not a geometry node glTF can hold");
       return -1;
@@ -633,81 +637,89 @@ void Builder::exportScene(const Scene& s) {
 
 namespace {
 
-// tinygltf writes a buffer's byteLength from its data, and no bufferView extensions; the meshopt
-// fallback buffer has no data but declares the size of the uncompressed views, and each
-// re-encoded view carries its EXT_meshopt_compression object, so the JSON is patched after
-// writing (and a .glb repacked: 12-byte header, JSON chunk, BIN chunk).
-void patchMeshopt(std::string& out, bool binary, std::size_t fallback, const std::vector<Builder::MeshoptView>& views) {
-  auto fix = [&](std::string& json) {
-    nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
-    if (j.is_discarded() || !j.contains("buffers")) return;
-    // The fallback buffer is the last one (meshoptCompress appends it after the BIN buffer).
-    auto& buffers = j["buffers"];
-    if (buffers.size() >= 2) {
-      auto& buf = buffers[buffers.size() - 1];
-      buf.erase("uri");
-      buf["byteLength"] = fallback;
-      buf["extensions"]["EXT_meshopt_compression"]["fallback"] = true;
-    }
-    for (const Builder::MeshoptView& v : views) {
-      nlohmann::json ext = {{"buffer", 0},
-                            {"byteOffset", v.byte_offset},
-                            {"byteLength", v.byte_length},
-                            {"byteStride", v.byte_stride},
-                            {"count", v.count},
-                            {"mode", v.mode}};
-      if (!v.filter.empty()) ext["filter"] = v.filter;
-      j["bufferViews"][static_cast<std::size_t>(v.view)]["extensions"]["EXT_meshopt_compression"] = ext;
-    }
-    json = binary ? j.dump() : j.dump(2);
-  };
-  if (!binary) {
-    fix(out);
-    return;
+std::string base64(const std::vector<unsigned char>& d) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((d.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < d.size(); i += 3) {
+    std::uint32_t v = static_cast<std::uint32_t>(d[i]) << 16;
+    if (i + 1 < d.size()) v |= static_cast<std::uint32_t>(d[i + 1]) << 8;
+    if (i + 2 < d.size()) v |= d[i + 2];
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < d.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    out += i + 2 < d.size() ? kAlphabet[v & 63] : '=';
   }
-  auto u32 = [&](std::size_t at) {
-    std::uint32_t v;
-    std::memcpy(&v, out.data() + at, 4);
-    return v;
-  };
-  if (out.size() < 20) return;
-  std::uint32_t json_len = u32(12);
-  std::string json = out.substr(20, json_len);
-  std::string rest = out.substr(20 + json_len);  // the BIN chunk, if any
-  fix(json);
-  while (json.size() % 4) json += ' ';
-  std::string glb(12, '\0');
-  auto put = [](std::string& s, std::uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); };
-  std::string chunk;
-  put(chunk, static_cast<std::uint32_t>(json.size()));
-  chunk += "JSON";
-  chunk += json;
-  glb.replace(0, 4, "glTF");
-  std::uint32_t version = 2, total = static_cast<std::uint32_t>(12 + chunk.size() + rest.size());
-  std::memcpy(glb.data() + 4, &version, 4);
-  std::memcpy(glb.data() + 8, &total, 4);
-  out = glb + chunk + rest;
+  return out;
 }
 
 }  // namespace
 
+// tinygltf writes the JSON; the container is written here. tinygltf takes a buffer's byteLength
+// from its data and writes no bufferView extensions, so the binary data is kept out of it (no
+// copies of large meshes) and the JSON is completed afterwards: buffer 0's size (and, for .gltf,
+// its data URI), and for meshopt the fallback buffer and each view's EXT_meshopt_compression.
+// A .glb is a 12-byte header, the JSON chunk (padded with spaces) and the BIN chunk (zeros).
 bool Builder::finish(std::string& out) {
   model.asset.version = "2.0";
   model.asset.generator = "InterFace iface 0.1.0";
   if (opts.meshopt && !meshoptCompress(*this, sink)) return false;
-  if (!bin.empty()) {
-    tinygltf::Buffer buf;
-    buf.data = bin;
-    model.buffers.insert(model.buffers.begin(), buf);
-  }
+  std::vector<unsigned char> data = std::move(bin);
+  bin.clear();
+  if (!data.empty()) model.buffers.insert(model.buffers.begin(), tinygltf::Buffer{});
   tinygltf::TinyGLTF io;
   std::ostringstream os;
-  if (!io.WriteGltfSceneToStream(&model, os, /*prettyPrint=*/!opts.binary, /*writeBinary=*/opts.binary)) {
+  if (!io.WriteGltfSceneToStream(&model, os, /*prettyPrint=*/false, /*writeBinary=*/false)) {
     sink.error({}, "glTF: writing failed");
     return false;
   }
-  out = os.str();
-  if (opts.meshopt) patchMeshopt(out, opts.binary, fallback_bytes, meshopt_views);
+  nlohmann::json j = nlohmann::json::parse(os.str(), nullptr, false);
+  if (j.is_discarded()) {
+    sink.error({}, "glTF: the JSON written is not valid");
+    return false;
+  }
+  if (!data.empty()) {
+    auto& b0 = j["buffers"][0];
+    b0 = nlohmann::json::object();
+    b0["byteLength"] = data.size();
+    if (!opts.binary) b0["uri"] = "data:application/octet-stream;base64," + base64(data);
+  }
+  if (opts.meshopt) {
+    auto& buffers = j["buffers"];
+    auto& fb = buffers[buffers.size() - 1];  // appended by meshoptCompress after the BIN buffer
+    fb = nlohmann::json::object();
+    fb["byteLength"] = fallback_bytes;
+    fb["extensions"]["EXT_meshopt_compression"]["fallback"] = true;
+    for (const MeshoptView& v : meshopt_views) {
+      nlohmann::json ext = {{"buffer", 0},           {"byteOffset", v.byte_offset}, {"byteLength", v.byte_length},
+                            {"byteStride", v.byte_stride}, {"count", v.count},     {"mode", v.mode}};
+      if (!v.filter.empty()) ext["filter"] = v.filter;
+      j["bufferViews"][static_cast<std::size_t>(v.view)]["extensions"]["EXT_meshopt_compression"] = ext;
+    }
+  }
+  if (!opts.binary) {
+    out = j.dump(2);
+  } else {
+    std::string json = j.dump();
+    while (json.size() % 4) json += ' ';
+    std::size_t bin_len = (data.size() + 3) / 4 * 4;
+    std::size_t total = 12 + 8 + json.size() + (data.empty() ? 0 : 8 + bin_len);
+    out.clear();
+    out.reserve(total);
+    auto put = [&](std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+    out += "glTF";
+    put(2);
+    put(static_cast<std::uint32_t>(total));
+    put(static_cast<std::uint32_t>(json.size()));
+    out += "JSON";
+    out += json;
+    if (!data.empty()) {
+      put(static_cast<std::uint32_t>(bin_len));
+      out.append("BIN\0", 4);
+      out.append(reinterpret_cast<const char*>(data.data()), data.size());
+      out.append(bin_len - data.size(), '\0');
+    }
+  }
   if (report) {
     report->nodes = model.nodes.size();
     report->bytes = out.size();
@@ -721,10 +733,14 @@ namespace iface {
 
 bool sceneToGltf(const Scene& scene, const GltfOptions& opts, std::string& out, GltfReport* report,
                  DiagnosticSink& sink) {
-  std::unique_ptr<Scene> expanded = expandPrototypes(scene, sink);
+  // The expanded view copies the scene: only worth it when there are PROTOs to expand.
+  bool has_protos = false;
+  forEachNode(scene.root, false, [&](Node* n) { has_protos = has_protos || n->isProtoInstance(); });
+  std::unique_ptr<Scene> expanded_copy = has_protos ? expandPrototypes(scene, sink) : nullptr;
+  const Scene& expanded = has_protos ? *expanded_copy : scene;
   gltf_detail::Builder b(opts, sink, report);
-  b.exportScene(*expanded);
-  for (const Statement& st : expanded->root.statements)
+  b.exportScene(expanded);
+  for (const Statement& st : expanded.root.statements)
     if (st.kind == Statement::Kind::kRoute) {
       const Route& r = *st.route;
       sink.warning(r.loc, "ROUTE " + r.from_node + "." + r.from_event + " TO " + r.to_node + "." + r.to_event +

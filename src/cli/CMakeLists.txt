@@ -13,6 +13,6 @@ if(IFACE_WITH_GLTF)
   target_compile_definitions(iface_cli_verbs PUBLIC IFACE_HAVE_GLTF=1)
 endif()
 
-add_executable(iface main.cpp)
+add_executable(iface main.cpp memory.cpp)
 target_link_libraries(iface PRIVATE iface_cli_verbs iface_warnings)
 set_target_properties(iface PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

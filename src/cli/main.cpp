@@ -1,4 +1,6 @@
 // iface: the InterFace command-line tool. One verb per file (cmd_*.cpp).
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -43,6 +45,11 @@ void printUsage(std::FILE* f) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A batch tool allocates and frees arrays in quick succession: freed memory stays in the heap
+  // (up to 64 MiB) rather than going back to the system at once, so reusing it costs no page
+  // faults. Blocks of 1 MiB and more come from memory.cpp (huge pages). Units: bytes.
+  mallopt(M_TRIM_THRESHOLD, 64 * 1024 * 1024);
+  mallopt(M_TOP_PAD, 4 * 1024 * 1024);
   if (argc < 2) {
     printUsage(stderr);
     return iface::cli::kExitUsage;

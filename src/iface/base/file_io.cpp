@@ -84,6 +84,7 @@ Result<std::string> readFile(const std::string& path, std::size_t max_bytes) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return Result<std::string>::failure(std::strerror(errno));
   std::string data;
+  std::size_t expected = 0;
   if (std::fseek(f, 0, SEEK_END) == 0) {
     long size = std::ftell(f);
     if (size > 0) {
@@ -92,10 +93,15 @@ Result<std::string> readFile(const std::string& path, std::size_t max_bytes) {
         return Result<std::string>::failure("file is larger than " + std::to_string(max_bytes) +
                                             " bytes (the input size cap)");
       }
-      data.reserve(static_cast<std::size_t>(size));
+      expected = static_cast<std::size_t>(size);
     }
     std::fseek(f, 0, SEEK_SET);
   }
+  // Read straight into the string (one copy from the kernel); a file that grows or has no
+  // known size (a pipe) is read on in chunks.
+  data.resize(expected);
+  std::size_t got = expected ? std::fread(data.data(), 1, expected, f) : 0;
+  data.resize(got);
   char buf[1 << 16];
   for (;;) {
     std::size_t n = std::fread(buf, 1, sizeof buf, f);

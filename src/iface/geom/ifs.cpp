@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <thread>
 
 #include "iface/geom/mesh.h"
 #include "iface/scene/node.h"
@@ -67,29 +68,40 @@ void creaseNormalsFlat(const std::vector<Vec3>& points, const FlatFaces& faces, 
   for (std::size_t f = 0; f < nf; ++f)
     for (std::size_t k = 0; k < faces.size(f); ++k) around[fill[static_cast<std::size_t>(faces.face(f)[k])]++] = static_cast<std::uint32_t>(f);
   const float cos_crease = std::cos(crease_angle);
-  out.clear();
-  out.reserve(faces.idx.size());
-  for (std::size_t f = 0; f < nf; ++f) {
-    const std::int32_t* face = faces.face(f);
-    for (std::size_t k = 0; k < faces.size(f); ++k) {
-      std::size_t v = static_cast<std::size_t>(face[k]);
-      Vec3 sum;
-      std::uint32_t prev = ~0u;
-      for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) {
-        std::uint32_t g = around[i];
-        if (g == prev) continue;  // a face that uses the point twice counts once
-        prev = g;
-        if (g == f || dot(face_u[f], face_u[g]) > cos_crease) sum += face_n[g];
+  out.resize(faces.idx.size());
+  auto corners = [&](std::size_t f_begin, std::size_t f_end) {
+    for (std::size_t f = f_begin; f < f_end; ++f) {
+      const std::int32_t* face = faces.face(f);
+      for (std::size_t k = 0; k < faces.size(f); ++k) {
+        std::size_t v = static_cast<std::size_t>(face[k]);
+        Vec3 sum;
+        std::uint32_t prev = ~0u;
+        for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) {
+          std::uint32_t g = around[i];
+          if (g == prev) continue;  // a face that uses the point twice counts once
+          prev = g;
+          if (g == f || dot(face_u[f], face_u[g]) > cos_crease) sum += face_n[g];
+        }
+        Vec3 n = normalize(sum);
+        if (length(n) == 0) n = face_u[f];
+        if (length(n) == 0) {  // a degenerate face: its neighbours' normal, else +Z
+          Vec3 all;
+          for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) all += face_n[around[i]];
+          n = length(all) > 0 ? normalize(all) : Vec3{0, 0, 1};
+        }
+        out[faces.start[f] + k] = n;
       }
-      Vec3 n = normalize(sum);
-      if (length(n) == 0) n = face_u[f];
-      if (length(n) == 0) {  // a degenerate face: its neighbours' normal, else +Z
-        Vec3 all;
-        for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) all += face_n[around[i]];
-        n = length(all) > 0 ? normalize(all) : Vec3{0, 0, 1};
-      }
-      out.push_back(n);
     }
+  };
+  // Large meshes take both halves at once (each corner's normal depends only on shared,
+  // read-only data). Unit of the threshold: faces.
+  constexpr std::size_t kParallelFaces = 50000;
+  if (nf >= kParallelFaces && std::thread::hardware_concurrency() > 1) {
+    std::thread second(corners, nf / 2, nf);
+    corners(0, nf / 2);
+    second.join();
+  } else {
+    corners(0, nf);
   }
 }
 
@@ -199,7 +211,10 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
   FlatFaces faces;
   std::vector<std::uint32_t> corner_pos;
   faces.idx.reserve(ci.size());
-  corner_pos.reserve(ci.size());
+  // Corner positions in coordIndex are needed only by index arrays that follow coordIndex.
+  const bool need_pos = !ifs.value("normalIndex").ints().empty() || !ifs.value("colorIndex").ints().empty() ||
+                        !ifs.value("texCoordIndex").ints().empty();
+  if (need_pos) corner_pos.reserve(ci.size());
   {
     std::size_t begin = 0;
     bool bad = false;
@@ -207,7 +222,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
       std::size_t n = faces.idx.size() - begin;
       if (bad || n < 3) {
         faces.idx.resize(begin);
-        corner_pos.resize(begin);
+        if (need_pos) corner_pos.resize(begin);
       } else {
         faces.start.push_back(static_cast<std::uint32_t>(faces.idx.size()));
       }
@@ -226,7 +241,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
         bad = true;
       }
       faces.idx.push_back(ci[i]);
-      corner_pos.push_back(static_cast<std::uint32_t>(i));
+      if (need_pos) corner_pos.push_back(static_cast<std::uint32_t>(i));
     }
     flush();
   }
@@ -297,7 +312,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
       corner_tc.push_back(static_cast<std::int32_t>(idx));
     }
     m.explicit_texcoords = true;
-  } else if (!points.empty()) {
+  } else if (!points.empty() && opts.default_texcoords) {
     Vec3 lo = points[0], hi = points[0];
     for (const Vec3& p : points)
       for (int a = 0; a < 3; ++a) {
@@ -325,7 +340,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
   m.positions.reserve(points.size());
   m.normals.reserve(points.size());
   m.source_coord.reserve(points.size());
-  m.corner_vertex.reserve(ncorners);
+  if (opts.corner_map) m.corner_vertex.reserve(ncorners);
   m.indices.reserve(ncorners * 2);
   std::vector<std::uint32_t> vid;
   std::vector<Vec3> pts;
@@ -360,7 +375,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
       }
       // Vertices are numbered in the order they are made, which is the order of `made`.
       vid[k] = static_cast<std::uint32_t>(found);
-      m.corner_vertex.push_back(vid[k]);
+      if (opts.corner_map) m.corner_vertex.push_back(vid[k]);
     }
     // Output triangles are counter-clockwise from the front: clockwise (ccw FALSE) faces reversed.
     auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {

@@ -55,6 +55,11 @@ struct MeshOptions {
   const std::vector<Vec3>* normals_override = nullptr;
   // Tessellation of Sphere, Cylinder and Cone: segments around. Unit: segments.
   int segments = 32;
+  // Compute the default texture mapping of clause 6.23 when there is no TextureCoordinate node
+  // (only textured shapes need it).
+  bool default_texcoords = true;
+  // Fill TriMesh::corner_vertex (the rig needs it for posed normals).
+  bool corner_map = true;
 };
 
 // IndexedFaceSet (clause 6.23) in full: coordIndex with -1 separators, polygons of any size,
