@@ -71,12 +71,14 @@ Q slerp(const Q& a, Q b, double u) {
   double l = std::sqrt(dotq(r, r));
   return {r.x / l, r.y / l, r.z / l, r.w / l};
 }
-// 2 atan2(|a - b|, |a + b|) (b on a's side): well conditioned for small angles, unlike acos of the
-// dot product, whose rounding alone would look like 1e-3 rad between float quaternions.
+// The angle of the rotation that takes one to the other, 4 atan2(|a - b|, |a + b|) with b on a's
+// side: the quaternions are half that angle apart on the unit sphere, and the atan2 form of the
+// half of that stays well conditioned for small angles, unlike acos of the dot product, whose
+// rounding alone would look like 1e-3 rad between float quaternions.
 double angleBetween(const Q& a, Q b) {
   if (dotq(a, b) < 0) b = {-b.x, -b.y, -b.z, -b.w};
   Q d{a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w}, s{a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w};
-  return 2 * std::atan2(std::sqrt(dotq(d, d)), std::sqrt(dotq(s, s)));
+  return 4 * std::atan2(std::sqrt(dotq(d, d)), std::sqrt(dotq(s, s)));
 }
 }  // namespace
 

@@ -82,6 +82,12 @@ TEST(Reduce, Rotations) {
     r.insert(r.end(), {0, static_cast<float>(std::sin(a / 2)), 0, static_cast<float>(std::cos(a / 2))});
   }
   EXPECT_EQ(reduceRotations(r, 50, 1e-5), (std::vector<std::size_t>{0, 25, 49}));
+  // The tolerance is an angle of rotation (not of the quaternions, which is half of it): a bump
+  // of 0.001 rad at the middle frame is 0.001 rad away from the straight line between the ends.
+  std::vector<float> b;
+  for (double a : {0.0, 0.001, 0.0}) b.insert(b.end(), {0, static_cast<float>(std::sin(a / 2)), 0, static_cast<float>(std::cos(a / 2))});
+  EXPECT_EQ(reduceRotations(b, 3, 0.0008), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(reduceRotations(b, 3, 0.0012), (std::vector<std::size_t>{0, 2}));
 }
 
 TEST(Interpolators, LinearOrientationAndTime) {
