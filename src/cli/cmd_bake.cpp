@@ -1,46 +1,99 @@
 // iface bake: the composited animation of a rig baked into a file — glTF morph-target animation
-// (.glb/.gltf).
+// (.glb/.gltf) or plain VRML97 interpolators (.wrl).
 #include <cstdio>
 
 #include "cli/anim_common.h"
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "exporters/vrml/bake.h"
+#include "exporters/vrml/writer.h"
+#if IFACE_HAVE_GLTF
 #include "cli/gltf_common.h"
+#endif
 
 namespace iface::cli {
 
+namespace {
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+}  // namespace
+
 int runBake(int argc, char** argv) {
   std::vector<OptionSpec> opts = animationOptions(true);
+#if IFACE_HAVE_GLTF
   for (const OptionSpec& o : gltfOutputOptions()) opts.push_back(o);
-  opts.push_back({"--tolerance", "", true, false, "W", "keyframe reduction tolerance in weight (default 0.001)"});
+#else
+  opts.push_back({"--output", "-o", true, false, "OUT", "the .wrl to write"});
+  opts.push_back({"--quiet", "-q", false, false, "", "do not print warnings"});
+#endif
+  opts.push_back({"--tolerance", "", true, false, "T", "keyframe tolerance: glTF in weight (default 0.001); .wrl in scene units "
+                                                       "(default 1e-4 of the face's size)"});
+  opts.push_back({"--loop", "", false, false, "", ".wrl: loop the animation from load (else a click on the face plays it)"});
+  opts.push_back({"--compact", "", false, false, "", ".wrl: a Script blends the sparse offsets from per-expression weights "
+                                                     "(smaller; needs ECMAScript)"});
   Args args("bake",
-            "RIG --actions FILE... [--expressions FILE...] --script FILE [--fps N] [--duration S] [--seed N] -o OUT.glb|OUT.gltf",
-            "Plays the scene script (as `iface weights` does, with the same inputs and options) and bakes it:\n"
-            "every expression of the rig becomes a morph target (sparse where smaller), the weight\n"
-            "timeline a LINEAR `weights` channel with keyframes reduced within the tolerance, and rigid\n"
-            "changes node rotation/translation/scale channels. See docs/gltf.md.",
+            "RIG --actions FILE... [--expressions FILE...] --script FILE [--fps N] [--duration S] [--seed N] "
+            "-o OUT.glb|OUT.gltf|OUT.wrl",
+            "Plays the scene script (as `iface weights` does, with the same inputs and options) and bakes it.\n"
+            ".glb/.gltf: every expression of the rig becomes a morph target (sparse where smaller), the\n"
+            "weight timeline a LINEAR `weights` channel with keyframes reduced within the tolerance, and\n"
+            "rigid changes node rotation/translation/scale channels (docs/gltf.md).\n"
+            ".wrl: the canonical face with a TimeSensor, a CoordinateInterpolator per moving mesh (a\n"
+            "NormalInterpolator for explicit normals), Orientation/Position interpolators for moving\n"
+            "transforms and the ROUTEs between them: a file any VRML97 browser plays (docs/vrml-bake.md).",
             opts);
   if (!args.parse(argc, argv)) return kExitUsage;
   if (args.helpRequested()) return kExitOk;
-  GltfOptions go;
-  if (!gltfOptionsFrom(args, go)) return kExitUsage;
+  std::string out = args.get("--output");
+  bool to_vrml = endsWith(out, ".wrl");
+  std::optional<double> tolerance;
   if (args.has("--tolerance")) {
-    auto t = parseNumber(args.get("--tolerance"));
-    if (!t || *t < 0) return args.usageError("--tolerance needs a weight >= 0");
-    go.weight_tolerance = *t;
+    tolerance = parseNumber(args.get("--tolerance"));
+    if (!tolerance || *tolerance < 0) return args.usageError("--tolerance needs a number >= 0");
   }
+  if (!to_vrml && (args.has("--loop") || args.has("--compact")))
+    return args.usageError("--loop and --compact are for .wrl output");
+#if IFACE_HAVE_GLTF
+  GltfOptions go;
+  if (!to_vrml) {
+    if (!gltfOptionsFrom(args, go)) return kExitUsage;
+    if (tolerance) go.weight_tolerance = *tolerance;
+  }
+#else
+  if (!to_vrml) return args.usageError("this build writes .wrl only (built without glTF)");
+#endif
+  if (to_vrml && (args.has("--draco") || args.has("--meshopt"))) return args.usageError("--draco and --meshopt are for glTF");
   AnimationInputs in;
   bool usage = false;
   if (!loadAnimationInputs(args, true, in, &usage)) return usage ? kExitUsage : kExitError;
   anim::WeightTimeline tl = timelineFor(in);
   DiagnosticSink sink;
+  if (to_vrml) {
+    VrmlBakeOptions vo;
+    vo.loop = args.has("--loop");
+    vo.compact = args.has("--compact");
+    if (tolerance) vo.tolerance = *tolerance;
+    VrmlBakeReport report;
+    auto scene = bakeToVrml(*in.rig, tl, vo, &report, sink);
+    printDiagnostics(sink, args.has("--quiet"));
+    if (!scene) return kExitError;
+    std::string text = writeVrml(*scene);
+    if (!writeOutput(out, text, "bake")) return kExitError;
+    std::fprintf(stderr, "iface bake: %zu frames -> %zu interpolators with %zu keys (tolerance %g scene units)%s -> %s (%zu bytes)\n",
+                 report.frames, report.interpolators, report.keys, report.tolerance, vo.compact ? ", compact" : "",
+                 out.c_str(), text.size());
+    return kExitOk;
+  }
+#if IFACE_HAVE_GLTF
   GltfReport report;
   std::string bytes;
   bool ok = rigToGltf(*in.rig, &tl, go, bytes, &report, sink);
   printDiagnostics(sink, args.has("--quiet"));
   if (!ok || sink.hasErrors()) return kExitError;
-  if (!writeOutput(args.get("--output"), bytes, "bake")) return kExitError;
-  printGltfReport(report, args.get("--output"), "bake");
+  if (!writeOutput(out, bytes, "bake")) return kExitError;
+  printGltfReport(report, out, "bake");
+#endif
   return kExitOk;
 }
 

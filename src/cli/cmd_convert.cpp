@@ -46,8 +46,8 @@ void printGltfReport(const GltfReport& r, const std::string& out, const std::str
   std::fprintf(stderr, "iface %s: %zu nodes, %zu meshes, %zu materials, %zu textures", verb.c_str(), r.nodes, r.meshes,
                r.materials, r.textures);
   if (r.morph_targets) std::fprintf(stderr, ", %zu morph targets (%zu sparse)", r.morph_targets, r.sparse_targets);
-  if (r.animations)
-    std::fprintf(stderr, ", %zu animation channels, %zu frames -> %zu keys", r.channels, r.frames, r.keys_after);
+  if (r.animations) std::fprintf(stderr, ", %zu animation channels", r.channels);
+  if (r.frames) std::fprintf(stderr, " (weights: %zu frames -> %zu keys)", r.frames, r.keys_after);
   std::fprintf(stderr, " -> %s (%zu bytes)\n", out.c_str(), r.bytes);
   if (!r.not_carried.empty()) {
     std::fprintf(stderr, "not carried into glTF:");

@@ -27,8 +27,8 @@ const Verb kVerbs[] = {
     {"weights", iface::cli::runWeights, "the composited weight timeline of a scene script (CSV or JSON)"},
 #if IFACE_HAVE_GLTF
     {"convert", iface::cli::runConvert, "a VRML97 scene as glTF 2.0 (.glb or .gltf)"},
-    {"bake", iface::cli::runBake, "bake a rig's animation into glTF morph targets and animations"},
 #endif
+    {"bake", iface::cli::runBake, "bake a rig's animation: glTF morph targets, or VRML97 interpolators"},
     {"live", iface::cli::runLive, "drive the face from commands on stdin; one JSON line of weights per frame"},
     {"render", iface::cli::runRender, "draw a preview PNG of a VRML file or a posed rig"},
     {"sheet", iface::cli::runSheet, "a contact sheet PNG: the canonical face and every expression"},

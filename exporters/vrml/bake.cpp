@@ -1,0 +1,437 @@
+#include "exporters/vrml/bake.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "iface/bake/reduce.h"
+#include "iface/base/text.h"
+#include "iface/rig/keys.h"
+#include "iface/rig/normals.h"
+
+namespace iface {
+
+namespace {
+
+class VrmlBaker {
+ public:
+  VrmlBaker(const FaceRig& rig, const anim::WeightTimeline& tl, const VrmlBakeOptions& o, VrmlBakeReport* r,
+            DiagnosticSink& s)
+      : rig_(rig), tl_(tl), o_(o), report_(r), sink_(s) {}
+
+  std::unique_ptr<Scene> run() {
+    const std::size_t ne = rig_.expressions().size();
+    if (tl_.names.size() != ne || tl_.frames == 0) {
+      sink_.error({}, "bake: the timeline does not match the rig's expressions");
+      return nullptr;
+    }
+    scene_ = rig_.poseScene(std::vector<float>(ne, 0.0f));  // a copy of the canonical face
+    keys_ = computeNodeKeys(*scene_);
+    for (const auto& [k, n] : keys_.ordered)
+      if (!n->def_name.empty()) names_.insert(n->def_name);
+    frames_ = tl_.frames;
+    duration_ = frames_ > 1 ? static_cast<double>(frames_ - 1) / tl_.fps : 1.0 / tl_.fps;
+    fractions_.resize(frames_);
+    for (std::size_t f = 0; f < frames_; ++f) fractions_[f] = frames_ > 1 ? static_cast<float>(f) / static_cast<float>(frames_ - 1) : 0;
+    double diag = 0;
+    for (const RigMesh& m : rig_.meshes())
+      if (!m.is_normal) diag = std::max<double>(diag, m.diagonal);
+    tol_ = o_.tolerance > 0 ? o_.tolerance : 1e-4 * (diag > 0 ? diag : 1);
+    if (report_) {
+      report_->frames = frames_;
+      report_->tolerance = tol_;
+    }
+    clock_ = node("TimeSensor", "IFACE_Clock");
+    clock_->set("cycleInterval", FieldValue::ofDoubles(FieldType::SFTime, {duration_}));
+    clock_->set("loop", FieldValue::ofBool(o_.loop));
+    addRoot(clock_);
+    if (!o_.loop) addTouchStart();
+    if (o_.compact) compactMeshes();
+    else meshes();
+    rigid();
+    fields();
+    return std::move(scene_);
+  }
+
+ private:
+  Node* node(const char* type, const std::string& def = "") {
+    Node* n = scene_->newNode(builtinNodeType(type));
+    if (!def.empty()) n->def_name = uniqueName(def);
+    return n;
+  }
+
+  std::string uniqueName(const std::string& base) {
+    std::string name = base;
+    for (int i = 2; names_.count(name); ++i) name = base + "_" + std::to_string(i);
+    names_.insert(name);
+    return name;
+  }
+
+  // Sanitised DEF name from a key ("Head.children[1]" -> "Head_children_1").
+  std::string nameFor(const std::string& key) {
+    std::string s;
+    for (char c : key) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '_') ? c : '_';
+    while (!s.empty() && s.back() == '_') s.pop_back();
+    return s.empty() ? "node" : s;
+  }
+
+  // The node receiving events needs a DEF name for its ROUTE.
+  const std::string& defOf(Node* n) {
+    if (n->def_name.empty()) n->def_name = uniqueName("IFACE_" + nameFor(keys_.key_of.at(n)));
+    return n->def_name;
+  }
+
+  void addRoot(Node* n) { scene_->root.statements.push_back({Statement::Kind::kNode, n, nullptr, nullptr}); }
+
+  void route(Node* from, const char* out, Node* to, const std::string& in) {
+    Route* r = scene_->newRoute();
+    r->from_node = defOf(from);
+    r->from_event = out;
+    r->to_node = defOf(to);
+    r->to_event = in;
+    r->from = from;
+    r->to = to;
+    scene_->root.statements.push_back({Statement::Kind::kRoute, nullptr, nullptr, r});
+  }
+
+  // Without looping, clicking the face (re)starts the animation (clause 6.51 TouchSensor
+  // touchTime to TimeSensor startTime); a TouchSensor senses the geometry of its group.
+  void addTouchStart() {
+    Node* touch = node("TouchSensor", "IFACE_Touch");
+    touch->set("description", FieldValue::ofStrings(FieldType::SFString, {"play the animation"}));
+    Node* group = nullptr;
+    for (const Statement& st : scene_->root.statements)
+      if (st.kind == Statement::Kind::kNode && st.node->type->builtin &&
+          (st.node->type->name == "Transform" || st.node->type->name == "Group")) {
+        group = st.node;
+        break;
+      }
+    if (group) {
+      FieldValue kids = group->value("children");
+      kids.nodes().push_back(touch);
+      group->set("children", kids);
+    } else {
+      addRoot(touch);
+    }
+    route(touch, "touchTime", clock_, "set_startTime");
+  }
+
+  Node* interpolator(const char* type, const std::string& name, const std::vector<std::size_t>& kept,
+                     const std::vector<float>& values) {
+    Node* n = node(type, name);
+    std::vector<float> key;
+    for (std::size_t i : kept) key.push_back(fractions_[i]);
+    n->set("key", FieldValue::ofFloats(FieldType::MFFloat, key));
+    FieldType vt = std::string(type) == "OrientationInterpolator" ? FieldType::MFRotation
+                   : std::string(type) == "ScalarInterpolator"    ? FieldType::MFFloat
+                   : std::string(type) == "ColorInterpolator"     ? FieldType::MFColor
+                                                                  : FieldType::MFVec3f;
+    n->set("keyValue", FieldValue::ofFloats(vt, values));
+    addRoot(n);
+    route(clock_, "fraction_changed", n, "set_fraction");
+    if (report_) {
+      ++report_->interpolators;
+      report_->keys += kept.size();
+    }
+    return n;
+  }
+
+  // Points of mesh m at every frame, for the indices in `idx` (3 floats each): the rig's rule
+  // (canonical + sum of weight x offset), evaluated only where something moves.
+  std::vector<float> trackOf(std::uint32_t m, const std::vector<std::uint32_t>& idx) {
+    const std::size_t ne = rig_.expressions().size();
+    std::vector<std::int32_t> slot(rig_.meshes()[m].points.size(), -1);
+    for (std::size_t k = 0; k < idx.size(); ++k) slot[idx[k]] = static_cast<std::int32_t>(k);
+    std::vector<float> out(frames_ * idx.size() * 3);
+    for (std::size_t f = 0; f < frames_; ++f) {
+      float* row = out.data() + f * idx.size() * 3;
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        const Vec3& b = rig_.meshes()[m].points[idx[k]];
+        row[3 * k] = b.x;
+        row[3 * k + 1] = b.y;
+        row[3 * k + 2] = b.z;
+      }
+      auto w = tl_.frame(f);
+      for (std::size_t e = 0; e < ne; ++e) {
+        if (w[e] == 0) continue;
+        for (const MeshDelta& md : rig_.expressions()[e].meshes) {
+          if (md.mesh != m) continue;
+          for (std::size_t i = 0; i < md.indices.size(); ++i) {
+            std::int32_t k = slot[md.indices[i]];
+            row[3 * k] += w[e] * md.offsets[i].x;
+            row[3 * k + 1] += w[e] * md.offsets[i].y;
+            row[3 * k + 2] += w[e] * md.offsets[i].z;
+          }
+        }
+      }
+    }
+    return out;
+  }
+
+  std::vector<std::uint32_t> movedIndices(std::uint32_t m) {
+    std::set<std::uint32_t> u;
+    for (const Expression& e : rig_.expressions())
+      for (const MeshDelta& md : e.meshes)
+        if (md.mesh == m) u.insert(md.indices.begin(), md.indices.end());
+    return {u.begin(), u.end()};
+  }
+
+  // One CoordinateInterpolator (and NormalInterpolator for explicit normals) per moving mesh.
+  void meshes() {
+    for (std::uint32_t m = 0; m < rig_.meshes().size(); ++m) {
+      const RigMesh& mesh = rig_.meshes()[m];
+      if (mesh.is_normal) continue;
+      std::vector<std::uint32_t> idx = movedIndices(m);
+      if (idx.empty()) continue;
+      Node* coord = keys_.by_key.at(mesh.key);
+      std::vector<float> track = trackOf(m, idx);
+      std::vector<std::size_t> kept = reduceLinear(track, frames_, idx.size() * 3, tol_);
+      // Key values are the whole point arrays (clause 6.14), the unmoved points included.
+      std::vector<float> values;
+      values.reserve(kept.size() * mesh.points.size() * 3);
+      std::vector<Vec3> pts = mesh.points;
+      for (std::size_t f : kept) {
+        const float* row = track.data() + f * idx.size() * 3;
+        for (std::size_t k = 0; k < idx.size(); ++k) pts[idx[k]] = Vec3(row[3 * k], row[3 * k + 1], row[3 * k + 2]);
+        for (const Vec3& p : pts) values.insert(values.end(), {p.x, p.y, p.z});
+        explicitNormals(coord, pts);
+      }
+      Node* ci = interpolator("CoordinateInterpolator", "IFACE_" + nameFor(mesh.key) + "_anim", kept, values);
+      route(ci, "value_changed", coord, "set_point");
+      // Explicit normals follow the points (recomputed from them at each key).
+      for (auto& [ifs, nv] : normal_tracks_) {
+        Node* normal = ifs->child("normal");
+        Node* ni = interpolator("NormalInterpolator", "IFACE_" + nameFor(keys_.key_of.at(normal)) + "_anim", kept, nv);
+        route(ni, "value_changed", normal, "set_vector");
+      }
+      normal_tracks_.clear();
+    }
+  }
+
+  // For each IndexedFaceSet with explicit normals on this Coordinate: the normals at these points.
+  void explicitNormals(Node* coord, const std::vector<Vec3>& pts) {
+    for (const auto& [key, n] : keys_.ordered) {
+      if (!n->type->builtin || n->type->name != "IndexedFaceSet" || n->child("coord") != coord || !n->child("normal")) continue;
+      std::vector<Vec3> v = recomputeExplicitNormals(*n, pts);
+      auto& track = normal_tracks_[n];
+      for (const Vec3& x : v) track.insert(track.end(), {x.x, x.y, x.z});
+    }
+  }
+
+  // The compact form: a PROTO whose Script adds the sparse offsets times the weights, the weights
+  // from one ScalarInterpolator per expression (docs/vrml-bake.md).
+  void compactMeshes() {
+    const std::size_t ne = rig_.expressions().size();
+    ProtoDecl* proto = scene_->newProto();
+    proto->name = "InterFaceBlend";
+    proto->type.name = proto->name;
+    // The same interface on the PROTO and on the Script of its body, each Script field IS'd to
+    // the PROTO's of that name (clause 4.8.3).
+    Node* script = scene_->newNode(builtinNodeType("Script"));
+    auto decl = [&](Access a, FieldType t, const std::string& name) {
+      FieldDecl d;
+      d.name = name;
+      d.type = t;
+      d.access = a;
+      d.default_value = FieldValue(t);
+      script->script_fields.push_back(d);
+      FieldEntry en;
+      en.declaration = true;
+      en.index = script->interfaceSize() - 1;
+      en.is_ref = name;
+      script->entries.push_back(en);
+      d.has_default = a == Access::kField;
+      proto->type.fields.push_back(d);
+    };
+    decl(Access::kField, FieldType::MFVec3f, "base");
+    decl(Access::kField, FieldType::MFInt32, "counts");
+    decl(Access::kField, FieldType::MFInt32, "indices");
+    decl(Access::kField, FieldType::MFVec3f, "offsets");
+    for (std::size_t e = 0; e < ne; ++e) decl(Access::kEventIn, FieldType::SFFloat, "set_w" + std::to_string(e));
+    decl(Access::kEventOut, FieldType::MFVec3f, "points_changed");
+    std::string js = "javascript:\n  var w = new Array(" + std::to_string(ne) + ");\n  function initialize() { for (var e = 0; e < w.length; e++) w[e] = 0; }\n";
+    for (std::size_t e = 0; e < ne; ++e)
+      js += "  function set_w" + std::to_string(e) + "(v) { w[" + std::to_string(e) + "] = v; }\n";
+    js +=
+        "  // After each batch of weight events: base + the sum of weight x offset (paper section 3).\n"
+        "  function eventsProcessed() {\n"
+        "    var p = new MFVec3f();\n"
+        "    p.length = base.length;\n"
+        "    for (var i = 0; i < base.length; i++) p[i] = new SFVec3f(base[i].x, base[i].y, base[i].z);\n"
+        "    var k = 0;\n"
+        "    for (var e = 0; e < counts.length; e++) {\n"
+        "      var c = counts[e], we = w[e];\n"
+        "      if (we != 0) for (var j = 0; j < c; j++) { var n = indices[k + j]; p[n] = p[n].add(offsets[k + j].multiply(we)); }\n"
+        "      k += c;\n"
+        "    }\n"
+        "    points_changed = p;\n"
+        "  }\n";
+    script->set("url", FieldValue::ofStrings(FieldType::MFString, {js}));
+    proto->body.statements.push_back({Statement::Kind::kNode, script, nullptr, nullptr});
+    scene_->root.statements.insert(scene_->root.statements.begin(), {Statement::Kind::kProto, nullptr, proto, nullptr});
+
+    // The weights, one reduced curve per expression.
+    std::vector<Node*> weight_interp(ne, nullptr);
+    for (std::size_t e = 0; e < ne; ++e) {
+      std::vector<float> w(frames_);
+      bool moves = false;
+      for (std::size_t f = 0; f < frames_; ++f) {
+        w[f] = tl_.frame(f)[e];
+        moves = moves || w[f] != 0;
+      }
+      bool drives_points = false;
+      for (const MeshDelta& md : rig_.expressions()[e].meshes) drives_points = drives_points || !rig_.meshes()[md.mesh].is_normal;
+      if (!moves || !drives_points) continue;
+      std::vector<std::size_t> kept = reduceLinear(w, frames_, 1, o_.weight_tolerance);
+      std::vector<float> values;
+      for (std::size_t f : kept) values.push_back(w[f]);
+      weight_interp[e] = interpolator("ScalarInterpolator", "IFACE_w_" + nameFor(rig_.expressionNames()[e]), kept, values);
+    }
+    for (std::uint32_t m = 0; m < rig_.meshes().size(); ++m) {
+      const RigMesh& mesh = rig_.meshes()[m];
+      if (mesh.is_normal || movedIndices(m).empty()) continue;
+      Node* blend = scene_->newNode(&proto->type);
+      blend->def_name = uniqueName("IFACE_" + nameFor(mesh.key) + "_blend");
+      std::vector<float> base;
+      for (const Vec3& p : mesh.points) base.insert(base.end(), {p.x, p.y, p.z});
+      std::vector<std::int32_t> counts(ne, 0), indices;
+      std::vector<float> offsets;
+      for (std::size_t e = 0; e < ne; ++e)
+        for (const MeshDelta& md : rig_.expressions()[e].meshes) {
+          if (md.mesh != m) continue;
+          counts[e] = static_cast<std::int32_t>(md.indices.size());
+          for (std::size_t i = 0; i < md.indices.size(); ++i) {
+            indices.push_back(static_cast<std::int32_t>(md.indices[i]));
+            offsets.insert(offsets.end(), {md.offsets[i].x, md.offsets[i].y, md.offsets[i].z});
+          }
+        }
+      blend->set("base", FieldValue::ofFloats(FieldType::MFVec3f, base));
+      blend->set("counts", FieldValue::ofInts(FieldType::MFInt32, counts));
+      blend->set("indices", FieldValue::ofInts(FieldType::MFInt32, indices));
+      blend->set("offsets", FieldValue::ofFloats(FieldType::MFVec3f, offsets));
+      addRoot(blend);
+      for (std::size_t e = 0; e < ne; ++e)
+        if (weight_interp[e] && counts[e] > 0) route(weight_interp[e], "value_changed", blend, "set_w" + std::to_string(e));
+      route(blend, "points_changed", keys_.by_key.at(mesh.key), "set_point");
+    }
+  }
+
+  // Orientation/Position interpolators for the Transforms that expressions move.
+  void rigid() {
+    const std::size_t nt = rig_.transforms().size();
+    std::vector<bool> animated(nt, false);
+    bool any = false;
+    for (const Expression& e : rig_.expressions())
+      for (const RigidDelta& r : e.rigid) animated[r.transform] = any = true;
+    if (!any) return;
+    std::vector<std::vector<float>> tr(nt), rot(nt), sc(nt);
+    PosedRig posed;
+    for (std::size_t f = 0; f < frames_; ++f) {
+      rig_.pose(tl_.frame(f), posed);
+      for (std::size_t t = 0; t < nt; ++t) {
+        if (!animated[t]) continue;
+        const RigTransform& p = posed.transforms[t];
+        Quat q = p.rotation.normalized();
+        if (!rot[t].empty()) {
+          std::size_t k = rot[t].size() - 4;
+          if (rot[t][k] * q.x + rot[t][k + 1] * q.y + rot[t][k + 2] * q.z + rot[t][k + 3] * q.w < 0) q = {-q.w, -q.x, -q.y, -q.z};
+        }
+        tr[t].insert(tr[t].end(), {p.translation.x, p.translation.y, p.translation.z});
+        rot[t].insert(rot[t].end(), {static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z), static_cast<float>(q.w)});
+        sc[t].insert(sc[t].end(), {p.scale.x, p.scale.y, p.scale.z});
+      }
+    }
+    for (std::size_t t = 0; t < nt; ++t) {
+      if (!animated[t]) continue;
+      Node* target = keys_.by_key.at(rig_.transforms()[t].key);
+      std::string base = "IFACE_" + nameFor(rig_.transforms()[t].key);
+      auto varies = [&](const std::vector<float>& v, std::size_t comps) {
+        for (std::size_t i = comps; i < v.size(); ++i)
+          if (v[i] != v[i % comps]) return true;
+        return false;
+      };
+      if (varies(rot[t], 4)) {
+        std::vector<std::size_t> kept = reduceRotations(rot[t], frames_, o_.rotation_tolerance);
+        std::vector<float> values;
+        for (std::size_t f : kept) {
+          Quat q{rot[t][4 * f + 3], rot[t][4 * f], rot[t][4 * f + 1], rot[t][4 * f + 2]};
+          double ax, ay, az, angle;
+          q.toAxisAngle(ax, ay, az, angle);
+          values.insert(values.end(), {static_cast<float>(ax), static_cast<float>(ay), static_cast<float>(az), static_cast<float>(angle)});
+        }
+        route(interpolator("OrientationInterpolator", base + "_rotation", kept, values), "value_changed", target, "set_rotation");
+      }
+      if (varies(tr[t], 3)) {
+        std::vector<std::size_t> kept = reduceLinear(tr[t], frames_, 3, tol_);
+        std::vector<float> values;
+        for (std::size_t f : kept) values.insert(values.end(), tr[t].begin() + static_cast<std::ptrdiff_t>(3 * f), tr[t].begin() + static_cast<std::ptrdiff_t>(3 * f + 3));
+        route(interpolator("PositionInterpolator", base + "_translation", kept, values), "value_changed", target,
+              "set_translation");
+      }
+      if (varies(sc[t], 3)) {
+        std::vector<std::size_t> kept = reduceLinear(sc[t], frames_, 3, 1e-5);
+        std::vector<float> values;
+        for (std::size_t f : kept) values.insert(values.end(), sc[t].begin() + static_cast<std::ptrdiff_t>(3 * f), sc[t].begin() + static_cast<std::ptrdiff_t>(3 * f + 3));
+        route(interpolator("PositionInterpolator", base + "_scale", kept, values), "value_changed", target, "set_scale");
+      }
+    }
+  }
+
+  // Other numeric fields (a Material colour): Color / Scalar / Position interpolators.
+  void fields() {
+    const std::size_t nf = rig_.fields().size();
+    if (!nf) return;
+    std::vector<std::vector<float>> track(nf);
+    PosedRig posed;
+    for (std::size_t f = 0; f < frames_; ++f) {
+      rig_.pose(tl_.frame(f), posed);
+      for (std::size_t i = 0; i < nf; ++i) track[i].insert(track[i].end(), posed.fields[i].begin(), posed.fields[i].end());
+    }
+    for (std::size_t i = 0; i < nf; ++i) {
+      const RigField& rf = rig_.fields()[i];
+      const char* type = rf.type == FieldType::SFColor ? "ColorInterpolator"
+                         : rf.type == FieldType::SFFloat ? "ScalarInterpolator"
+                         : rf.type == FieldType::SFVec3f ? "PositionInterpolator"
+                                                         : nullptr;
+      Node* target = keys_.by_key.at(rf.node_key);
+      if (!type) {
+        sink_.warning(target->loc, std::string(fieldTypeName(rf.type)) + " field '" + rf.field + "' of '" + rf.node_key +
+                                       "' changes, but VRML97 has no interpolator for it: not baked");
+        continue;
+      }
+      std::size_t comps = rf.base.size();
+      std::vector<std::size_t> kept = reduceLinear(track[i], frames_, comps, rf.type == FieldType::SFColor ? 1.0 / 512 : tol_);
+      std::vector<float> values;
+      for (std::size_t f : kept)
+        values.insert(values.end(), track[i].begin() + static_cast<std::ptrdiff_t>(comps * f),
+                      track[i].begin() + static_cast<std::ptrdiff_t>(comps * (f + 1)));
+      route(interpolator(type, "IFACE_" + nameFor(rf.node_key) + "_" + rf.field, kept, values), "value_changed", target,
+            "set_" + rf.field);
+    }
+  }
+
+  const FaceRig& rig_;
+  const anim::WeightTimeline& tl_;
+  const VrmlBakeOptions& o_;
+  VrmlBakeReport* report_;
+  DiagnosticSink& sink_;
+  std::unique_ptr<Scene> scene_;
+  NodeKeys keys_;
+  std::set<std::string> names_;
+  std::size_t frames_ = 0;
+  double duration_ = 0, tol_ = 0;
+  std::vector<float> fractions_;
+  Node* clock_ = nullptr;
+  std::map<const Node*, std::vector<float>> normal_tracks_;
+};
+
+}  // namespace
+
+std::unique_ptr<Scene> bakeToVrml(const FaceRig& rig, const anim::WeightTimeline& timeline, const VrmlBakeOptions& opts,
+                                  VrmlBakeReport* report, DiagnosticSink& sink) {
+  VrmlBaker b(rig, timeline, opts, report, sink);
+  return b.run();
+}
+
+}  // namespace iface
