@@ -5,6 +5,7 @@
 #include <tiny_gltf.h>
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,15 @@ struct TransformRecord {
   bool split = false;
 };
 
+// One animated field: TimeSensor -> interpolator -> target.field, with the ROUTEs that make it.
+struct AnimTrack {
+  const Node* sensor = nullptr;
+  const Node* interp = nullptr;
+  const Node* target = nullptr;
+  std::string field;
+  std::vector<const Route*> routes;
+};
+
 class Builder {
  public:
   Builder(const GltfOptions& o, DiagnosticSink& s, GltfReport* r) : opts(o), sink(s), report(r) {}
@@ -51,6 +61,15 @@ class Builder {
   // ---- the scene
   void exportScene(const Scene& expanded);
   void warnNotCarried(const Node* n, const std::string& why);
+
+  // VRML animation (interp_export.cpp): what the ROUTEs animate (before exportScene), and the
+  // glTF animations for it (after).
+  void analyseAnimation(const Scene& expanded);
+  void exportAnimation();
+  std::vector<AnimTrack> tracks;
+  std::set<const Node*> animated_nodes;     // TimeSensors and interpolators that are converted
+  std::set<const Route*> converted_routes;
+  std::map<const Node*, int> material_of_vrml;  // Material node -> glTF material
 
   // Writes the model (binary or embedded .gltf).
   bool finish(std::string& out);
@@ -91,6 +110,10 @@ class Builder {
   int exportViewpoint(const Node* n);
   void useExtension(const std::string& name, bool required = false);
 };
+
+// Adds a LINEAR sampler and a channel to it driving `path` of `node` (-1: none, for pointer
+// channels); returns the channel's index. Defined in rig_export.cpp.
+int addLinearChannel(tinygltf::Animation& anim, int input, int output, int node, const char* path);
 
 // Compresses the primitive's base attributes and indices with Draco (KHR_draco_mesh_compression),
 // keeping vertex order (sequential encoding; checked by decoding). Defined in draco.cpp.

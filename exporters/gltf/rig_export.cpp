@@ -91,7 +91,9 @@ int timesAccessor(Builder& b, const std::vector<float>& t) {
   return b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, t.size(), TINYGLTF_TYPE_SCALAR, {t.front()}, {t.back()});
 }
 
-void addChannel(tinygltf::Animation& anim, int input, int output, int node, const char* path) {
+}  // namespace
+
+int addLinearChannel(tinygltf::Animation& anim, int input, int output, int node, const char* path) {
   tinygltf::AnimationSampler s;
   s.input = input;
   s.output = output;
@@ -102,9 +104,8 @@ void addChannel(tinygltf::Animation& anim, int input, int output, int node, cons
   c.target_node = node;
   c.target_path = path;
   anim.channels.push_back(c);
+  return static_cast<int>(anim.channels.size() - 1);
 }
-
-}  // namespace
 
 }  // namespace iface::gltf_detail
 
@@ -207,7 +208,7 @@ bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOpt
       int input = timesAccessor(b, times);
       int view = b.addView(values.data(), values.size() * 4);
       int output = b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, values.size(), TINYGLTF_TYPE_SCALAR);
-      for (int node : morph_nodes) addChannel(anim, input, output, node, "weights");
+      for (int node : morph_nodes) addLinearChannel(anim, input, output, node, "weights");
       if (report) {
         report->keys_before = frames;
         report->keys_after = kept.size();
@@ -270,7 +271,7 @@ bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOpt
         int view = b.addView(values.data(), values.size() * 4);
         int output = b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, kept.size(),
                                    comps == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3);
-        addChannel(anim, input, output, node, path);
+        addLinearChannel(anim, input, output, node, path);
       };
       emit(tr[t], 3, reduceLinear(tr[t], frames, 3, opts.translation_tolerance * face_size), r.outer, "translation");
       emit(rot[t], 4, reduceRotations(rot[t], frames, opts.rotation_tolerance), r.outer, "rotation");

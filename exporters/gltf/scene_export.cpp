@@ -203,6 +203,7 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool& unlit) {
   model.materials.push_back(m);
   int idx = static_cast<int>(model.materials.size() - 1);
   if (report) ++report->materials;
+  if (mat && !material_of_vrml.count(mat)) material_of_vrml[mat] = idx;
   if (!has_colors) material_of_appearance[app] = idx;
   return idx;
 }
@@ -606,7 +607,9 @@ int Builder::exportNode(const Node* n, int depth) {
     warnNotCarried(n, "Inline files are not read for conversion (read them with --inline)");
     return -1;
   }
-  // Everything else has no glTF equivalent: sensors, Script, interpolators, TimeSensor, Sound,
+  // TimeSensors and interpolators whose animation is converted are carried as animations.
+  if (animated_nodes.count(n)) return -1;
+  // Everything else has no glTF equivalent: sensors, Script, other interpolators, Sound,
   // Background, Fog, NavigationInfo.
   warnNotCarried(n, "glTF has no equivalent");
   return -1;
@@ -678,6 +681,11 @@ bool Builder::finish(std::string& out) {
     sink.error({}, "glTF: the JSON written is not valid");
     return false;
   }
+  // KHR_animation_pointer channels target no node.
+  if (j.contains("animations"))
+    for (auto& a : j["animations"])
+      for (auto& c : a["channels"])
+        if (c["target"].value("path", "") == "pointer") c["target"].erase("node");
   if (!data.empty()) {
     auto& b0 = j["buffers"][0];
     b0 = nlohmann::json::object();
@@ -739,9 +747,12 @@ bool sceneToGltf(const Scene& scene, const GltfOptions& opts, std::string& out, 
   std::unique_ptr<Scene> expanded_copy = has_protos ? expandPrototypes(scene, sink) : nullptr;
   const Scene& expanded = has_protos ? *expanded_copy : scene;
   gltf_detail::Builder b(opts, sink, report);
+  b.analyseAnimation(expanded);
+  for (const auto& t : b.tracks) b.keep_corner_map = b.keep_corner_map || t.target->type->name == "Coordinate";
   b.exportScene(expanded);
+  b.exportAnimation();
   for (const Statement& st : expanded.root.statements)
-    if (st.kind == Statement::Kind::kRoute) {
+    if (st.kind == Statement::Kind::kRoute && !b.converted_routes.count(st.route)) {
       const Route& r = *st.route;
       sink.warning(r.loc, "ROUTE " + r.from_node + "." + r.from_event + " TO " + r.to_node + "." + r.to_event +
                               " is not carried into glTF (events do not exist there)");

@@ -8,3 +8,11 @@ iface_add_gtest(gltf_tools_test
   SOURCES gltf_tools_test.cpp
   DEPS iface_base nlohmann_json::nlohmann_json LABELS gltf TIMEOUT 1800)
 add_dependencies(gltf_tools_test iface gltf_test)
+
+# VRML animation both ways: `iface bake -o .wrl` checked by our parser and Castle Game Engine's
+# tovrmlx3d; `iface convert` of interpolator graphs checked by three.js against a VRML evaluation.
+iface_add_gtest(vrml_anim_test
+  SOURCES vrml_anim_test.cpp
+  DEPS iface_rig iface_anim_parsers iface_geom iface_vrml97 nlohmann_json::nlohmann_json
+  LABELS gltf TIMEOUT 1800)
+add_dependencies(vrml_anim_test iface sample_head)

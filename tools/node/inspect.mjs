@@ -19,6 +19,17 @@ const times = (() => {
   return i >= 0 ? args[i + 1].split(',').map(Number) : [];
 })();
 const withPositions = args.includes('--positions');
+// --clip N: --world plays only animation N (files with several clips that drive the same nodes).
+const onlyClip = (() => {
+  const i = args.indexOf('--clip');
+  return i >= 0 ? Number(args[i + 1]) : -1;
+})();
+// --world t1,t2: at each time, every mesh's vertices in world space with its morph targets applied
+// (what a viewer draws): `meshes` by name, and `ordered` in scene traversal order (names repeat).
+const worldTimes = (() => {
+  const i = args.indexOf('--world');
+  return i >= 0 ? args[i + 1].split(',').map(Number) : [];
+})();
 
 // DRACOLoader decodes in Web Workers by default; Node has none, so decode on this thread with
 // the wasm decoder three.js ships (examples/jsm/libs/draco/gltf).
@@ -135,6 +146,53 @@ if (gltf.animations.length && times.length) {
       if (o.name) s.nodes[o.name] = { position: o.position.toArray(), quaternion: o.quaternion.toArray(), scale: o.scale.toArray() };
     });
     out.samples.push(s);
+  }
+}
+if (worldTimes.length) {
+  const mixer = new THREE.AnimationMixer(gltf.scene);
+  for (const [index, clip] of gltf.animations.entries()) {
+    if (onlyClip >= 0 && index !== onlyClip) continue;
+    const a = mixer.clipAction(clip);
+    a.setLoop(THREE.LoopOnce, 1);
+    a.clampWhenFinished = true;
+    a.play();
+  }
+  out.world = [];
+  for (const t of worldTimes) {
+    mixer.setTime(t);
+    gltf.scene.updateMatrixWorld(true);
+    const frame = { time: t, meshes: {}, ordered: [] };
+    gltf.scene.traverse((o) => {
+      if (!o.isMesh) return;
+      const g = o.geometry;
+      const pos = g.attributes.position;
+      const morphs = g.morphAttributes.position || [];
+      const infl = o.morphTargetInfluences || [];
+      const relative = g.morphTargetsRelative;
+      const v = new THREE.Vector3();
+      const arr = [];
+      for (let i = 0; i < pos.count; i++) {
+        v.fromBufferAttribute(pos, i);
+        for (let k = 0; k < morphs.length; k++) {
+          if (!infl[k]) continue;
+          const m = morphs[k];
+          if (relative) {
+            v.x += infl[k] * m.getX(i);
+            v.y += infl[k] * m.getY(i);
+            v.z += infl[k] * m.getZ(i);
+          } else {
+            v.x += infl[k] * (m.getX(i) - pos.getX(i));
+            v.y += infl[k] * (m.getY(i) - pos.getY(i));
+            v.z += infl[k] * (m.getZ(i) - pos.getZ(i));
+          }
+        }
+        v.applyMatrix4(o.matrixWorld);
+        arr.push(v.x, v.y, v.z);
+      }
+      frame.meshes[o.name || 'mesh'] = arr;
+      frame.ordered.push(arr);
+    });
+    out.world.push(frame);
   }
 }
 console.log(JSON.stringify(out));

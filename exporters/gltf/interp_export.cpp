@@ -1,0 +1,319 @@
+// Legacy VRML animation to glTF: TimeSensor -> interpolator -> ROUTE graphs (clauses 4.10, 6.50
+// and the interpolator nodes of clause 6) become glTF animations. Position, Orientation and
+// Scalar/Color interpolators on Transforms and Materials become channels; a CoordinateInterpolator
+// becomes one morph target per key driven by a weights channel that is exact at the keys and
+// linear between them, like the VRML original. docs/gltf.md, "VRML animation".
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "exporters/gltf/builder.h"
+#include "iface/geom/flatten.h"
+#include "iface/rig/normals.h"
+#include "iface/scene/interpolate.h"
+
+namespace iface::gltf_detail {
+
+namespace {
+
+bool isInterpolator(const Node* n) {
+  const std::string& t = n->type->name;
+  return n->type->builtin && t.size() > 12 && t.compare(t.size() - 12, 12, "Interpolator") == 0;
+}
+
+bool isTimeSensor(const Node* n) { return n->type->builtin && n->type->name == "TimeSensor"; }
+
+std::string label(const Node* n) { return n->type->name + (n->def_name.empty() ? "" : " '" + n->def_name + "'"); }
+
+Vec3 v3(const FieldValue& v) { return {v.floats()[0], v.floats()[1], v.floats()[2]}; }
+Quat q4(const std::array<float, 4>& a) { return Quat::fromAxisAngle(a[0], a[1], a[2], a[3]); }
+
+}  // namespace
+
+// What the scene's routes animate, found before the nodes are exported (so that the nodes that
+// are converted are not reported as lost).
+void Builder::analyseAnimation(const Scene& s) {
+  std::map<const Node*, std::vector<const Route*>> from;  // routes by source node
+  for (const Statement& st : s.root.statements)
+    if (st.kind == Statement::Kind::kRoute && st.route->from && st.route->to) from[st.route->from].push_back(st.route);
+  std::set<const Node*> sensor_started, script_driven;
+  for (const Statement& st : s.root.statements) {
+    if (st.kind != Statement::Kind::kRoute) continue;
+    const Route* r = st.route;
+    if (!r->from || !r->to) continue;
+    if (isTimeSensor(r->to) && (r->to_event == "set_startTime" || r->to_event == "startTime" ||
+                                r->to_event == "set_stopTime" || r->to_event == "set_enabled"))
+      sensor_started.insert(r->to);
+    if (isInterpolator(r->to) && (r->to_event == "set_fraction") && !isTimeSensor(r->from)) script_driven.insert(r->to);
+  }
+  for (const Statement& st : s.root.statements) {
+    if (st.kind != Statement::Kind::kRoute) continue;
+    const Route* r = st.route;
+    if (!r->from || !r->to || !isTimeSensor(r->from) || !isInterpolator(r->to)) continue;
+    if (r->from_event != "fraction_changed" || r->to_event != "set_fraction") continue;
+    if (script_driven.count(r->to)) continue;  // also driven by something else: reported below
+    // Where the interpolator's value goes.
+    for (const Route* out : from[r->to]) {
+      if (out->from_event != "value_changed" && out->from_event != "value") continue;
+      AnimTrack t;
+      t.sensor = r->from;
+      t.interp = r->to;
+      t.target = out->to;
+      t.field = out->to_event.rfind("set_", 0) == 0 ? out->to_event.substr(4) : out->to_event;
+      t.routes = {r, out};
+      const std::string& it = t.interp->type->name;
+      const std::string& nt = t.target->type->builtin ? t.target->type->name : "";
+      bool ok = (nt == "Transform" && ((it == "PositionInterpolator" && (t.field == "translation" || t.field == "scale" || t.field == "center")) ||
+                                        (it == "OrientationInterpolator" && (t.field == "rotation" || t.field == "scaleOrientation")))) ||
+                (nt == "Material" && ((it == "ColorInterpolator" && (t.field == "diffuseColor" || t.field == "emissiveColor")) ||
+                                      (it == "ScalarInterpolator" && t.field == "transparency"))) ||
+                (nt == "Coordinate" && it == "CoordinateInterpolator" && t.field == "point") ||
+                (nt == "Normal" && it == "NormalInterpolator" && t.field == "vector");
+      if (!ok) continue;
+      if (nt == "Normal")
+        sink.note(t.interp->loc, label(t.interp) + ": the glTF normals are recomputed from the animated points instead");
+      tracks.push_back(t);
+      animated_nodes.insert(t.sensor);
+      animated_nodes.insert(t.interp);
+      for (const Route* rr : t.routes) converted_routes.insert(rr);
+    }
+  }
+  for (const Node* ts : sensor_started)
+    if (animated_nodes.count(ts))
+      sink.warning(ts->loc, label(ts) + " is started by an event (a sensor or a Script sets its startTime): the glTF "
+                                        "animation does not wait for it; it is exported as a clip that starts at 0");
+  for (const Node* i : script_driven)
+    sink.warning(i->loc, label(i) + " is driven by something other than a TimeSensor (a Script?): its motion is not "
+                                    "carried into glTF");
+}
+
+// After the nodes are exported: one glTF animation per TimeSensor.
+void Builder::exportAnimation() {
+  std::map<const Node*, std::vector<const AnimTrack*>> by_sensor;
+  for (const AnimTrack& t : tracks) by_sensor[t.sensor].push_back(&t);
+  for (const auto& [sensor, list] : by_sensor) {
+    const double cycle = sensor->value("cycleInterval").asTime();
+    if (!(cycle > 0)) {
+      sink.warning(sensor->loc, label(sensor) + " has cycleInterval <= 0: its animation is not carried");
+      continue;
+    }
+    tinygltf::Animation anim;
+    anim.name = sensor->def_name.empty() ? "TimeSensor" : sensor->def_name;
+    tinygltf::Value::Object extras;
+    extras["loop"] = tinygltf::Value(sensor->value("loop").asBool());
+    extras["cycleInterval"] = tinygltf::Value(cycle);
+    anim.extras = tinygltf::Value(extras);
+    auto channel = [&](const std::vector<float>& times, const std::vector<float>& values, int type, int node,
+                       const std::string& path) {
+      int tv = addView(times.data(), times.size() * 4);
+      int input = addAccessor(tv, TINYGLTF_COMPONENT_TYPE_FLOAT, times.size(), TINYGLTF_TYPE_SCALAR, {times.front()},
+                              {times.back()});
+      int ov = addView(values.data(), values.size() * 4);
+      std::size_t comps = type == TINYGLTF_TYPE_VEC4 ? 4 : type == TINYGLTF_TYPE_VEC3 ? 3 : 1;
+      int output = addAccessor(ov, TINYGLTF_COMPONENT_TYPE_FLOAT, values.size() / comps, type);
+      return addLinearChannel(anim, input, output, node, path.c_str());
+    };
+    // Key times in seconds: the interpolator's key fractions times the cycle (clause 6.50).
+    auto timesOf = [&](const Node* interp) {
+      std::vector<float> t;
+      for (float k : interp->value("key").floats()) t.push_back(static_cast<float>(std::clamp(k, 0.0f, 1.0f) * cycle));
+      return t;
+    };
+
+    // ---- Transforms: every animated field of one Transform sampled at the union of its keys
+    // (denser when a rotation turns about a center, whose folded translation is not linear).
+    std::map<const Node*, std::vector<const AnimTrack*>> by_transform;
+    for (const AnimTrack* t : list)
+      if (t->target->type->name == "Transform") by_transform[t->target].push_back(t);
+    for (const auto& [xf, xt] : by_transform) {
+      auto rec = transforms.find(xf);
+      if (rec == transforms.end()) continue;  // not exported (inside a Switch choice not shown, ...)
+      std::set<float> keyset;
+      bool rotates = false;
+      for (const AnimTrack* t : xt) {
+        for (float k : t->interp->value("key").floats()) keyset.insert(std::clamp(k, 0.0f, 1.0f));
+        rotates = rotates || t->field == "rotation" || t->field == "scaleOrientation";
+      }
+      Vec3 center = v3(xf->value("center"));
+      bool folds = !(center == Vec3{}) && rotates;
+      std::vector<float> fr(keyset.begin(), keyset.end());
+      if (folds) {  // a key every 1/60 s in between, so that the folded translation follows
+        std::set<float> dense(fr.begin(), fr.end());
+        int steps = std::max(2, static_cast<int>(std::ceil(cycle * 60)));
+        for (int i = 0; i <= steps; ++i) dense.insert(static_cast<float>(i) / static_cast<float>(steps));
+        fr.assign(dense.begin(), dense.end());
+      }
+      auto fieldAt = [&](const std::string& field, float f, const FieldValue& fallback) -> std::vector<float> {
+        for (const AnimTrack* t : xt)
+          if (t->field == field) {
+            const auto& key = t->interp->value("key").floats();
+            const auto& kv = t->interp->value("keyValue").floats();
+            if (t->interp->type->name == "OrientationInterpolator") {
+              auto r = interpolateOrientation(key, kv, f);
+              return {r[0], r[1], r[2], r[3]};
+            }
+            return interpolateLinear(key, kv, 3, f);
+          }
+        return fallback.floats();
+      };
+      std::vector<float> times, trs, rot, scl;
+      bool has_t = false, has_r = false, has_s = false;
+      for (const AnimTrack* t : xt) {
+        has_t = has_t || t->field == "translation" || t->field == "center" || folds;
+        has_r = has_r || t->field == "rotation" || t->field == "scaleOrientation";
+        has_s = has_s || t->field == "scale";
+      }
+      Quat prev;
+      bool first = true;
+      for (float f : fr) {
+        times.push_back(f * static_cast<float>(cycle));
+        auto tv = fieldAt("translation", f, xf->value("translation"));
+        auto rv = fieldAt("rotation", f, xf->value("rotation"));
+        auto sv = fieldAt("scale", f, xf->value("scale"));
+        auto cv = fieldAt("center", f, xf->value("center"));
+        auto ov = fieldAt("scaleOrientation", f, xf->value("scaleOrientation"));
+        Vec3 T(tv[0], tv[1], tv[2]), S(sv[0], sv[1], sv[2]), C(cv[0], cv[1], cv[2]);
+        Quat R = q4({rv[0], rv[1], rv[2], rv[3]}), SO = q4({ov[0], ov[1], ov[2], ov[3]});
+        Vec3 out_t;
+        Quat out_r;
+        if (!rec->second.split) {
+          out_t = T + C - R.rotate(mul(S, C));
+          out_r = R;
+        } else {
+          out_t = T + C;
+          out_r = R * SO;
+        }
+        out_r = out_r.normalized();
+        if (!first && prev.w * out_r.w + prev.x * out_r.x + prev.y * out_r.y + prev.z * out_r.z < 0)
+          out_r = {-out_r.w, -out_r.x, -out_r.y, -out_r.z};
+        prev = out_r;
+        first = false;
+        trs.insert(trs.end(), {out_t.x, out_t.y, out_t.z});
+        rot.insert(rot.end(), {static_cast<float>(out_r.x), static_cast<float>(out_r.y), static_cast<float>(out_r.z),
+                               static_cast<float>(out_r.w)});
+        scl.insert(scl.end(), {S.x, S.y, S.z});
+      }
+      if (has_t) channel(times, trs, TINYGLTF_TYPE_VEC3, rec->second.outer, "translation");
+      if (has_r) channel(times, rot, TINYGLTF_TYPE_VEC4, rec->second.outer, "rotation");
+      if (has_s) channel(times, scl, TINYGLTF_TYPE_VEC3, rec->second.split ? rec->second.middle : rec->second.outer, "scale");
+    }
+
+    // ---- Materials: colours and transparency through KHR_animation_pointer.
+    std::map<const Node*, std::vector<const AnimTrack*>> by_material;
+    for (const AnimTrack* t : list)
+      if (t->target->type->name == "Material") by_material[t->target].push_back(t);
+    for (const auto& [mat, mt] : by_material) {
+      auto mi = material_of_vrml.find(mat);
+      if (mi == material_of_vrml.end()) continue;
+      const AnimTrack* diffuse = nullptr;
+      const AnimTrack* emissive = nullptr;
+      const AnimTrack* transparency = nullptr;
+      for (const AnimTrack* t : mt) {
+        if (t->field == "diffuseColor") diffuse = t;
+        if (t->field == "emissiveColor") emissive = t;
+        if (t->field == "transparency") transparency = t;
+      }
+      auto pointer = [&](int ch, const std::string& ptr) {
+        tinygltf::Value::Object ext;
+        ext["pointer"] = tinygltf::Value(ptr);
+        anim.channels[static_cast<std::size_t>(ch)].target_path = "pointer";
+        anim.channels[static_cast<std::size_t>(ch)].target_node = -1;
+        anim.channels[static_cast<std::size_t>(ch)].target_extensions["KHR_animation_pointer"] = tinygltf::Value(ext);
+        useExtension("KHR_animation_pointer");
+      };
+      std::string base = "/materials/" + std::to_string(mi->second);
+      if (diffuse || transparency) {
+        std::set<float> keyset;
+        for (const AnimTrack* t : {diffuse, transparency})
+          if (t)
+            for (float k : t->interp->value("key").floats()) keyset.insert(std::clamp(k, 0.0f, 1.0f));
+        std::vector<float> times, values;
+        for (float f : keyset) {
+          times.push_back(f * static_cast<float>(cycle));
+          auto c = diffuse ? interpolateLinear(diffuse->interp->value("key").floats(), diffuse->interp->value("keyValue").floats(), 3, f)
+                           : mat->value("diffuseColor").floats();
+          float tr = transparency ? interpolateLinear(transparency->interp->value("key").floats(),
+                                                      transparency->interp->value("keyValue").floats(), 1, f)[0]
+                                  : mat->value("transparency").asFloat();
+          values.insert(values.end(), {c[0], c[1], c[2], 1.0f - tr});
+        }
+        pointer(channel(times, values, TINYGLTF_TYPE_VEC4, -1, "pointer"), base + "/pbrMetallicRoughness/baseColorFactor");
+        if (transparency) model.materials[static_cast<std::size_t>(mi->second)].alphaMode = "BLEND";
+      }
+      if (emissive) {
+        std::vector<float> times = timesOf(emissive->interp);
+        pointer(channel(times, emissive->interp->value("keyValue").floats(), TINYGLTF_TYPE_VEC3, -1, "pointer"),
+                base + "/emissiveFactor");
+      }
+    }
+
+    // ---- Coordinates: one morph target per key, weights one-hot at each key.
+    for (const AnimTrack* t : list) {
+      if (t->target->type->name != "Coordinate") continue;
+      const auto& key = t->interp->value("key").floats();
+      const auto& kv = t->interp->value("keyValue").floats();
+      const std::size_t np = t->target->value("point").elementCount();
+      if (key.empty() || kv.size() != key.size() * np * 3) {
+        sink.warning(t->interp->loc, label(t->interp) + " has " + std::to_string(kv.size() / 3) + " key values for " +
+                                         std::to_string(key.size()) + " keys of " + std::to_string(np) +
+                                         " points: not carried");
+        continue;
+      }
+      std::vector<Vec3> base_pts(np);
+      const auto& bp = t->target->value("point").floats();
+      for (std::size_t i = 0; i < np; ++i) base_pts[i] = Vec3(bp[3 * i], bp[3 * i + 1], bp[3 * i + 2]);
+      std::vector<int> morph_nodes;
+      for (ShapeRecord& rec : shapes) {
+        if (rec.coord != t->target) continue;
+        tinygltf::Primitive& prim = model.meshes[static_cast<std::size_t>(rec.mesh)].primitives[0];
+        if (!prim.targets.empty()) continue;  // already given targets
+        std::vector<Vec3> base_n = rec.tri.corner_vertex.empty() ? rec.tri.normals : posedVertexNormals(*rec.geometry, rec.tri, base_pts);
+        tinygltf::Value::Array names;
+        for (std::size_t k = 0; k < key.size(); ++k) {
+          std::vector<Vec3> pts(np);
+          for (std::size_t i = 0; i < np; ++i) pts[i] = Vec3(kv[(k * np + i) * 3], kv[(k * np + i) * 3 + 1], kv[(k * np + i) * 3 + 2]);
+          std::vector<Vec3> dpos(rec.tri.positions.size()), dnrm(rec.tri.positions.size());
+          for (std::size_t v = 0; v < dpos.size(); ++v)
+            if (rec.tri.source_coord[v] < np) dpos[v] = pts[rec.tri.source_coord[v]] - base_pts[rec.tri.source_coord[v]];
+          if (!rec.tri.corner_vertex.empty()) {
+            std::vector<Vec3> pn = posedVertexNormals(*rec.geometry, rec.tri, pts);
+            for (std::size_t v = 0; v < dnrm.size(); ++v) dnrm[v] = pn[v] - base_n[v];
+          }
+          std::map<std::string, int> target;
+          target["POSITION"] = vec3Accessor(dpos, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+          target["NORMAL"] = vec3Accessor(dnrm, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+          prim.targets.push_back(target);
+          names.push_back(tinygltf::Value((t->interp->def_name.empty() ? std::string("key") : t->interp->def_name) + "_" +
+                                          std::to_string(k)));
+          if (report) ++report->morph_targets;
+        }
+        tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(rec.mesh)];
+        tinygltf::Value::Object ex;
+        ex["targetNames"] = tinygltf::Value(names);
+        mesh.extras = tinygltf::Value(ex);
+        mesh.weights.assign(key.size(), 0.0);
+        morph_nodes.insert(morph_nodes.end(), rec.nodes.begin(), rec.nodes.end());
+      }
+      if (morph_nodes.empty()) continue;
+      // At key k the weights are 1 on target k and 0 elsewhere; LINEAR between two keys mixes the
+      // two key shapes exactly as the VRML interpolation does.
+      std::vector<float> times = timesOf(t->interp), w(key.size() * key.size(), 0.0f);
+      for (std::size_t k = 0; k < key.size(); ++k) w[k * key.size() + k] = 1.0f;
+      int ch = channel(times, w, TINYGLTF_TYPE_SCALAR, morph_nodes[0], "weights");
+      for (std::size_t n = 1; n < morph_nodes.size(); ++n) {
+        tinygltf::AnimationChannel c = anim.channels[static_cast<std::size_t>(ch)];
+        c.target_node = morph_nodes[n];
+        anim.channels.push_back(c);
+      }
+    }
+    if (anim.channels.empty()) continue;
+    if (report) {
+      ++report->animations;
+      report->channels += anim.channels.size();
+    }
+    model.animations.push_back(anim);
+  }
+}
+
+}  // namespace iface::gltf_detail

@@ -1,0 +1,337 @@
+// VRML animation both ways. Out: `iface bake -o OUT.wrl` writes interpolators that our parser and
+// Castle Game Engine's independent reader accept, and that play the timeline within the
+// tolerance. In: `iface convert` turns TimeSensor -> interpolator -> ROUTE graphs of real files into
+// glTF animations that three.js plays like a VRML browser would (checked against a VRML evaluation
+// written here from the spec's rules). And the round trip bake -> .wrl -> convert -> .glb plays
+// the same as bake -> .glb.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "iface/anim/timeline.h"
+#include "iface/base/file_io.h"
+#include "iface/geom/flatten.h"
+#include "iface/geom/mesh.h"
+#include "iface/rig/keys.h"
+#include "iface/rig/rig.h"
+#include "iface/scene/expand.h"
+#include "iface/scene/interpolate.h"
+#include "parsers/anim/load.h"
+#include "parsers/vrml97/parser.h"
+#include "support/test_support.h"
+
+namespace iface {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string tools() { return test::sourceDir() + "/tools/node"; }
+std::string iface() { return test::ifaceBinary(); }
+
+json inspect(const std::string& file, const std::string& extra) {
+  auto r = test::run("node " + tools() + "/inspect.mjs '" + file + "' " + extra);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return json::parse(r.out.empty() ? "{}" : r.out);
+}
+
+int validatorErrors(const std::string& file) {
+  auto r = test::run("node " + tools() + "/validate.mjs '" + file + "'");
+  json j = json::parse(r.out.empty() ? "{\"errors\":-1}" : r.out);
+  if (j["errors"] != 0) ADD_FAILURE() << j.dump();
+  return j["errors"];
+}
+
+// ---------------------------------------------------------------- a VRML evaluation, from the spec
+
+// The scene at time t as a VRML97 browser shows it: every TimeSensor running from time 0 (the
+// glTF clips start at 0 too), each interpolator it drives evaluated at its fraction (clause 6.50,
+// 4.6.8), and the value routed to its target field. With `only_sensor`, just the TimeSensor of
+// that DEF name runs (the others stay at their initial values, as in a browser before a click).
+void animateTo(Scene& s, double t, const std::string& only_sensor = "") {
+  std::map<const Node*, float> fraction;
+  for (const Statement& st : s.root.statements) {
+    if (st.kind != Statement::Kind::kRoute) continue;
+    const Route& r = *st.route;
+    if (!r.from || !r.to || r.from->type->name != "TimeSensor" || r.from_event != "fraction_changed") continue;
+    if (!only_sensor.empty() && r.from->def_name != only_sensor) continue;
+    double cycle = r.from->value("cycleInterval").asTime();
+    fraction[r.to] = timeSensorFraction(t, 0, cycle, r.from->value("loop").asBool());
+  }
+  for (const Statement& st : s.root.statements) {
+    if (st.kind != Statement::Kind::kRoute) continue;
+    const Route& r = *st.route;
+    auto f = fraction.find(r.from);
+    if (f == fraction.end() || r.from_event != "value_changed" || !r.to) continue;
+    const Node* in = r.from;
+    const auto& key = in->value("key").floats();
+    const auto& kv = in->value("keyValue").floats();
+    std::string field = r.to_event.rfind("set_", 0) == 0 ? r.to_event.substr(4) : r.to_event;
+    const std::string& it = in->type->name;
+    FieldValue v;
+    if (it == "OrientationInterpolator") {
+      auto q = interpolateOrientation(key, kv, f->second);
+      v = FieldValue::ofFloats(FieldType::SFRotation, {q[0], q[1], q[2], q[3]});
+    } else if (it == "PositionInterpolator") {
+      v = FieldValue::ofFloats(FieldType::SFVec3f, interpolateLinear(key, kv, 3, f->second));
+    } else if (it == "ColorInterpolator") {
+      v = FieldValue::ofFloats(FieldType::SFColor, interpolateLinear(key, kv, 3, f->second));
+    } else if (it == "ScalarInterpolator") {
+      v = FieldValue::ofFloats(FieldType::SFFloat, interpolateLinear(key, kv, 1, f->second));
+    } else if (it == "CoordinateInterpolator" || it == "NormalInterpolator") {
+      std::size_t n = key.empty() ? 0 : kv.size() / key.size();
+      v = FieldValue::ofFloats(FieldType::MFVec3f, interpolateLinear(key, kv, n, f->second));
+    } else {
+      continue;
+    }
+    const_cast<Node*>(r.to)->set(field, v);
+  }
+}
+
+// World positions of every triangle mesh's vertices, in the exporter's vertex order (the split is
+// made on the unanimated points, as the exporter makes it; the points then follow the animation).
+std::vector<std::vector<Vec3>> worldMeshes(const Scene& still, Scene& moving) {
+  std::vector<std::vector<Vec3>> out;
+  auto a = flattenScene(still), b = flattenScene(moving);
+  DiagnosticSink quiet;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    const Node* g = a[i].geometry;
+    if (!g || !g->type->builtin || g->type->name == "IndexedLineSet" || g->type->name == "PointSet" ||
+        g->type->name == "Text")
+      continue;
+    const Node* app = a[i].shape->child("appearance");
+    MeshOptions mo;
+    mo.default_texcoords = app && app->child("texture");
+    TriMesh m;
+    if (!buildGeometry(*g, m, quiet, mo) || m.indices.empty()) continue;
+    std::vector<Vec3> pts;
+    if (const Node* c = b[i].geometry->child("coord")) {
+      const auto& f = c->value("point").floats();
+      for (std::size_t k = 0; k + 2 < f.size(); k += 3) pts.push_back({f[k], f[k + 1], f[k + 2]});
+    }
+    std::vector<Vec3> w;
+    for (std::size_t v = 0; v < m.positions.size(); ++v) {
+      Vec3 p = m.source_coord[v] < pts.size() ? pts[m.source_coord[v]] : m.positions[v];
+      w.push_back(b[i].world.transformPoint(p));
+    }
+    out.push_back(w);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- the sample head, baked
+
+class BakeWrl : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::tempDir("bake_wrl");
+    std::string head = test::binaryDir() + "/samples/head";
+    ASSERT_EQ(test::run(iface() + " extract --dir " + head + " -o " + dir_ + "/head.rig").status, 0);
+    std::string src = test::sourceDir();
+    for (const auto& e : fs::directory_iterator(src + "/samples/anim"))
+      if (e.path().extension() == ".act") anim_ += " --actions " + e.path().string();
+    anim_ += " --expressions " + src + "/samples/anim/expressions.set --script " + src +
+             "/samples/anim/demo.script --fps 30 --duration 4";
+  }
+  std::string dir_, anim_;
+};
+
+TEST_F(BakeWrl, ParsesAndCastleReadsIt) {
+  for (std::string mode : {"", "--loop", "--compact", "--compact --loop"}) {
+    std::string out = dir_ + "/b.wrl";
+    auto r = test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + out + " " + mode);
+    ASSERT_EQ(r.status, 0) << r.err;
+    auto c = test::run(iface() + " check " + out);
+    EXPECT_EQ(c.status, 0) << mode << c.err;
+    EXPECT_EQ(c.err, "") << mode;
+    if (test::run("command -v tovrmlx3d").status != 0) {
+      if (test::runningInCi()) ADD_FAILURE() << "tovrmlx3d (Debian view3dscene) is missing: scripts/setup installs it";
+      continue;
+    }
+    auto castle = test::run("tovrmlx3d " + out + " >/dev/null");
+    EXPECT_EQ(castle.status, 0);
+    EXPECT_EQ(castle.err, "") << mode << ": Castle Game Engine reports:\n" << castle.err;
+  }
+}
+
+// The baked interpolators, evaluated with the spec's rules, give the rig's pose at every frame
+// within the tolerance.
+TEST_F(BakeWrl, InterpolatorsPlayTheTimelineWithinTolerance) {
+  std::string out = dir_ + "/p.wrl";
+  const double tol = 0.001;  // scene units
+  auto r = test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + out + " --loop --tolerance " +
+                     std::to_string(tol));
+  ASSERT_EQ(r.status, 0) << r.err;
+  DiagnosticSink sink;
+  auto rig = FaceRig::load(dir_ + "/head.rig", sink);
+  auto baked = parseVrmlFile(out, ParseOptions{}, sink);
+  ASSERT_TRUE(rig && baked) << sink.formatAll();
+  anim::AnimationFiles files;
+  for (const auto& e : fs::directory_iterator(test::sourceDir() + "/samples/anim"))
+    if (e.path().extension() == ".act") files.action_files.push_back(e.path().string());
+  files.expression_files = {test::sourceDir() + "/samples/anim/expressions.set"};
+  files.script_file = test::sourceDir() + "/samples/anim/demo.script";
+  auto animation = anim::loadAnimation(rig->expressionNames(), files, sink);
+  ASSERT_TRUE(animation) << sink.formatAll();
+  anim::WeightTimeline tl = anim::renderTimeline(animation->library, *animation->script, 30, 4);
+  ASSERT_EQ(tl.frames, 121u);
+  NodeKeys keys = computeNodeKeys(*baked);
+  PosedRig posed;
+  double worst = 0;
+  for (std::size_t f = 0; f < tl.frames; f += 7) {
+    rig->pose(tl.frame(f), posed);
+    auto copy = expandPrototypes(*baked, sink);
+    animateTo(*copy, static_cast<double>(f) / 30.0);
+    NodeKeys k2 = computeNodeKeys(*copy);
+    for (std::size_t m = 0; m < rig->meshes().size(); ++m) {
+      const auto& pts = k2.by_key.at(rig->meshes()[m].key)->value("point").floats();
+      for (std::size_t i = 0; i < posed.points[m].size(); ++i) {
+        Vec3 got(pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]);
+        worst = std::max<double>(worst, length(got - posed.points[m][i]));
+      }
+    }
+    for (std::size_t t = 0; t < rig->transforms().size(); ++t) {
+      const auto& rv = k2.by_key.at(rig->transforms()[t].key)->value("rotation").floats();
+      Quat got = Quat::fromAxisAngle(rv[0], rv[1], rv[2], rv[3]);
+      Quat d = got * posed.transforms[t].rotation.conjugate();
+      EXPECT_LE(2 * std::acos(std::min(1.0, std::fabs(d.normalized().w))), 0.0005 + 1e-5) << "frame " << f;
+    }
+  }
+  // Each coordinate is within the tolerance (componentwise, so within sqrt(3) tol as a distance).
+  EXPECT_LE(worst, tol * std::sqrt(3.0) + 1e-5);
+}
+
+TEST_F(BakeWrl, RoundTripPlaysLikeTheDirectBake) {
+  if (!fs::exists(tools() + "/node_modules/three")) FAIL() << "the npm tools are missing: run scripts/setup";
+  std::string direct = dir_ + "/direct.glb", wrl = dir_ + "/rt.wrl", via = dir_ + "/via.glb";
+  ASSERT_EQ(test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + direct).status, 0);
+  ASSERT_EQ(test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + wrl + " --loop").status, 0);
+  auto conv = test::run(iface() + " convert " + wrl + " -o " + via);
+  ASSERT_EQ(conv.status, 0) << conv.err;
+  EXPECT_EQ(validatorErrors(via), 0);
+  json a = inspect(direct, "--world 0.5,1.5,2.5,3.9");
+  json b = inspect(via, "--world 0.5,1.5,2.5,3.9");
+  ASSERT_EQ(a["world"].size(), 4u);
+  // The two reductions add up: weights within 0.001 (times offsets up to about 0.3) plus points
+  // within 1e-4 of the face's size (0.00035) plus rotations within 0.0005 rad (times about 1.5):
+  // 0.0014 scene units at most.
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& ma = a["world"][i]["meshes"];
+    const auto& mb = b["world"][i]["meshes"];
+    EXPECT_EQ(ma.size(), mb.size());
+    for (auto it = ma.begin(); it != ma.end(); ++it) {
+      ASSERT_TRUE(mb.contains(it.key())) << it.key();
+      const auto& x = it.value();
+      const auto& y = mb[it.key()];
+      ASSERT_EQ(x.size(), y.size()) << it.key();
+      double worst = 0;
+      for (std::size_t k = 0; k < x.size(); ++k) worst = std::max(worst, std::fabs(x[k].get<double>() - y[k].get<double>()));
+      EXPECT_LE(worst, 0.0014) << it.key() << " at t=" << a["world"][i]["time"];
+    }
+  }
+}
+
+// ---------------------------------------------------------------- real files with interpolators
+
+TEST(VrmlAnimationIn, CorpusFilesPlayLikeTheirVrml) {
+  IFACE_REQUIRE_SHARED();
+  if (!fs::exists(tools() + "/node_modules/three")) FAIL() << "the npm tools are missing: run scripts/setup";
+  std::string corpus = test::sharedDir() + "/corpus";
+  std::set<std::string> not_valid;
+  {
+    std::ifstream ex(test::sourceDir() + "/tests/corpus/expectations.tsv");
+    for (std::string line; std::getline(ex, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      auto c = line.find('\t');
+      std::string kind = line.substr(c + 1, line.find('\t', c + 1) - c - 1);
+      if (kind != "counts" && kind != "inline") not_valid.insert(line.substr(0, c));
+    }
+  }
+  std::ifstream manifest(corpus + "/MANIFEST.tsv");
+  std::string line;
+  std::getline(manifest, line);
+  std::string dir = test::tempDir("corpus_anim");
+  int checked = 0, animated = 0;
+  while (std::getline(manifest, line)) {
+    std::vector<std::string> col;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, '\t');) col.push_back(c);
+    if (col.size() < 13 || col[12] == "0" || not_valid.count(col[0])) continue;
+    SCOPED_TRACE(col[0]);
+    std::string path = corpus + "/" + col[0];
+    std::string glb = dir + "/" + std::to_string(checked) + ".glb";
+    auto conv = test::run(iface() + " convert '" + path + "' -o " + glb);
+    ASSERT_EQ(conv.status, 0) << conv.err;
+    ++checked;
+    EXPECT_EQ(validatorErrors(glb), 0);
+    DiagnosticSink sink;
+    auto parsed = parseVrmlFile(path, ParseOptions{}, sink);
+    auto still = expandPrototypes(*parsed, sink);
+    // The clips: one per TimeSensor (named by its DEF name). A file whose sensors take turns on the
+    // same nodes (walk, run, jump) is played one clip at a time; otherwise all together.
+    std::map<std::string, double> cycles;  // sensor DEF name -> cycleInterval (seconds)
+    double shortest = 1e9;
+    for (const Statement& st : still->root.statements)
+      if (st.kind == Statement::Kind::kRoute && st.route->from && st.route->from->type->name == "TimeSensor") {
+        double c = st.route->from->value("cycleInterval").asTime();
+        cycles[st.route->from->def_name] = c;
+        shortest = std::min(shortest, c);
+      }
+    json clips = inspect(glb, "")["animations"];
+    if (clips.empty()) continue;
+    ++animated;
+    std::vector<std::pair<int, std::string>> runs;  // (clip index or -1 for all, sensor name)
+    if (clips.size() == 1) {
+      runs.push_back({-1, ""});
+    } else {
+      for (std::size_t c = 0; c < clips.size(); ++c) {
+        std::string name = clips[c]["name"];
+        ASSERT_TRUE(cycles.count(name)) << "clip " << name << " is no TimeSensor of the file";
+        runs.push_back({static_cast<int>(c), name});
+      }
+    }
+    for (const auto& [clip, sensor] : runs) {
+      double cycle = sensor.empty() ? shortest : cycles[sensor];
+      if (cycle <= 0 || cycle >= 1e9) continue;
+      // Within the first cycle (no clip wraps).
+      std::vector<double> times = {0.3 * cycle, 0.6 * cycle, 0.9 * cycle};
+      std::string args = "--world " + std::to_string(times[0]) + "," + std::to_string(times[1]) + "," +
+                         std::to_string(times[2]);
+      if (clip >= 0) args += " --clip " + std::to_string(clip);
+      json got = inspect(glb, args);
+      for (std::size_t i = 0; i < times.size(); ++i) {
+        auto moving = expandPrototypes(*parsed, sink);
+        animateTo(*moving, times[i], sensor);
+        auto expect = worldMeshes(*still, *moving);
+        // three.js traverses the meshes depth first in scene order, as the VRML file lists them.
+        std::vector<std::vector<double>> have;
+        for (const auto& m : got["world"][i]["ordered"]) have.push_back(m.get<std::vector<double>>());
+        ASSERT_EQ(have.size(), expect.size()) << "at t=" << times[i];
+        for (std::size_t m = 0; m < expect.size(); ++m) {
+          ASSERT_EQ(have[m].size(), expect[m].size() * 3) << "mesh " << m;
+          double worst = 0, size = 1e-9;
+          for (std::size_t v = 0; v < expect[m].size(); ++v) {
+            Vec3 h(static_cast<float>(have[m][3 * v]), static_cast<float>(have[m][3 * v + 1]),
+                   static_cast<float>(have[m][3 * v + 2]));
+            worst = std::max<double>(worst, length(h - expect[m][v]));
+            size = std::max<double>(size, length(expect[m][v]));
+          }
+          // Float arithmetic on both sides.
+          EXPECT_LE(worst, 2e-3 * std::max(1.0, size)) << "mesh " << m << " clip '" << sensor << "' at t=" << times[i];
+        }
+      }
+    }
+  }
+  std::printf("\ncorpus files with interpolators: %d converted, %d with animations compared\n", checked, animated);
+  EXPECT_GT(animated, 10);
+}
+
+}  // namespace
+}  // namespace iface
