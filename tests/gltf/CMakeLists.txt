@@ -2,7 +2,7 @@
 # three.js (gltf_tools_test, which needs the npm tools that scripts/setup installs).
 iface_add_gtest(gltf_test
   SOURCES gltf_test.cpp
-  DEPS iface_gltf iface_tinygltf iface_vrml97 LABELS gltf)
+  DEPS iface_gltf iface_tinygltf iface_vrml97 nlohmann_json::nlohmann_json LABELS gltf)
 
 iface_add_gtest(gltf_tools_test
   SOURCES gltf_tools_test.cpp

@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include <cmath>
@@ -205,6 +206,127 @@ TEST(Gltf, LightsAndViewpoints) {
       Vec3 d = applyNode(n, {0, 0, -1});
       EXPECT_NEAR(d.y, -1, 1e-5);
     }
+}
+
+// ---------------------------------------------------------------- VRML animation in (clause 6.50, 4.6.8)
+
+const tinygltf::AnimationChannel& channelFor(const tinygltf::Animation& a, const std::string& path) {
+  for (const auto& c : a.channels)
+    if (c.target_path == path) return c;
+  ADD_FAILURE() << "no " << path << " channel";
+  static tinygltf::AnimationChannel none;
+  return none;
+}
+
+TEST(GltfVrmlAnimation, PositionOrientationKeysScaledByTheCycle) {
+  auto e = convert(
+      "DEF Box Transform { children Shape { geometry Box {} } }\n"
+      "DEF Clock TimeSensor { cycleInterval 2 loop TRUE }\n"
+      "DEF Move PositionInterpolator { key [ 0 0.5 1 ] keyValue [ 0 0 0, 1 0 0, 1 2 0 ] }\n"
+      "DEF Turn OrientationInterpolator { key [ 0 1 ] keyValue [ 0 1 0 0, 0 1 0 1.5707963 ] }\n"
+      "ROUTE Clock.fraction_changed TO Move.set_fraction\n"
+      "ROUTE Clock.fraction_changed TO Turn.set_fraction\n"
+      "ROUTE Move.value_changed TO Box.set_translation\n"
+      "ROUTE Turn.value_changed TO Box.set_rotation\n");
+  ASSERT_EQ(e.model.animations.size(), 1u);
+  const auto& a = e.model.animations[0];
+  EXPECT_EQ(a.name, "Clock");
+  EXPECT_TRUE(a.extras.Get("loop").Get<bool>());
+  EXPECT_EQ(a.extras.Get("cycleInterval").GetNumberAsDouble(), 2.0);
+  const auto& t = channelFor(a, "translation");
+  const auto& ts = a.samplers[static_cast<std::size_t>(t.sampler)];
+  EXPECT_EQ(ts.interpolation, "LINEAR");
+  // Key fractions times cycleInterval 2 s: 0, 1, 2 seconds.
+  EXPECT_EQ(read<float>(e.model, ts.input), (std::vector<float>{0, 1, 2}));
+  EXPECT_EQ(read<float>(e.model, ts.output), (std::vector<float>{0, 0, 0, 1, 0, 0, 1, 2, 0}));
+  EXPECT_EQ(e.model.nodes[static_cast<std::size_t>(t.target_node)].name, "Box");
+  // The two channels share the union of the keys (0, 1, 2 s). 90 degrees about Y at 2 s, 45 at
+  // 1 s: quaternion (x, y, z, w) = (0, sin(angle / 2), 0, cos(angle / 2)).
+  const auto& r = channelFor(a, "rotation");
+  auto q = read<float>(e.model, a.samplers[static_cast<std::size_t>(r.sampler)].output);
+  ASSERT_EQ(q.size(), 12u);
+  const double pi = 3.14159265358979;
+  for (std::size_t k = 0; k < 3; ++k) {
+    double half = 0.25 * pi * 0.5 * static_cast<double>(k);
+    EXPECT_NEAR(q[4 * k], 0, 1e-6);
+    EXPECT_NEAR(q[4 * k + 1], std::sin(half), 1e-6) << k;
+    EXPECT_NEAR(q[4 * k + 2], 0, 1e-6);
+    EXPECT_NEAR(q[4 * k + 3], std::cos(half), 1e-6) << k;
+  }
+  EXPECT_EQ(e.sink.formatAll().find("not carried"), std::string::npos) << e.sink.formatAll();
+}
+
+TEST(GltfVrmlAnimation, CoordinateInterpolatorIsOneMorphTargetPerKey) {
+  auto e = convert(
+      "Shape { geometry IndexedFaceSet { coord DEF C Coordinate { point [ 0 0 0, 1 0 0, 0 1 0 ] } coordIndex [ 0 1 2 ] } }\n"
+      "DEF Clock TimeSensor { cycleInterval 4 }\n"
+      "DEF Wave CoordinateInterpolator { key [ 0 0.25 1 ]\n"
+      "  keyValue [ 0 0 0, 1 0 0, 0 1 0,  0 0 1, 1 0 0, 0 1 0,  0 0 0, 2 0 0, 0 1 0 ] }\n"
+      "ROUTE Clock.fraction_changed TO Wave.set_fraction\n"
+      "ROUTE Wave.value_changed TO C.set_point\n");
+  ASSERT_EQ(e.model.meshes.size(), 1u);
+  const auto& prim = e.model.meshes[0].primitives[0];
+  ASSERT_EQ(prim.targets.size(), 3u);
+  // Each target is its key's points minus the Coordinate's own (vertex v is coordinate v here).
+  auto d1 = read<float>(e.model, prim.targets[1].at("POSITION"));
+  auto d2 = read<float>(e.model, prim.targets[2].at("POSITION"));
+  EXPECT_EQ(d1, (std::vector<float>{0, 0, 1, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(d2, (std::vector<float>{0, 0, 0, 1, 0, 0, 0, 0, 0}));
+  ASSERT_EQ(e.model.animations.size(), 1u);
+  const auto& a = e.model.animations[0];
+  EXPECT_FALSE(a.extras.Get("loop").Get<bool>());
+  const auto& w = channelFor(a, "weights");
+  const auto& s = a.samplers[static_cast<std::size_t>(w.sampler)];
+  EXPECT_EQ(read<float>(e.model, s.input), (std::vector<float>{0, 1, 4}));
+  // One-hot at the keys: the weights are exact there and linear between, as the VRML is.
+  EXPECT_EQ(read<float>(e.model, s.output), (std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1}));
+}
+
+TEST(GltfVrmlAnimation, MaterialColourThroughAnimationPointer) {
+  auto e = convert(
+      "Shape { appearance Appearance { material DEF M Material { diffuseColor 1 0 0 } } geometry Sphere {} }\n"
+      "DEF Clock TimeSensor { cycleInterval 1 loop TRUE }\n"
+      "DEF Fade ColorInterpolator { key [ 0 1 ] keyValue [ 1 0 0, 0 0 1 ] }\n"
+      "ROUTE Clock.fraction_changed TO Fade.set_fraction\n"
+      "ROUTE Fade.value_changed TO M.set_diffuseColor\n");
+  // tinygltf does not read pointer channels: read the GLB's JSON chunk (after the 12-byte header
+  // and the 8-byte chunk header) with a second JSON reader.
+  ASSERT_GT(e.bytes.size(), 20u);
+  std::uint32_t len = 0;
+  std::memcpy(&len, e.bytes.data() + 12, 4);
+  auto j = nlohmann::json::parse(e.bytes.substr(20, len));
+  ASSERT_EQ(j["animations"].size(), 1u);
+  const auto& c = j["animations"][0]["channels"][0];
+  EXPECT_EQ(c["target"]["path"], "pointer");
+  EXPECT_EQ(c["target"]["extensions"]["KHR_animation_pointer"]["pointer"], "/materials/0/pbrMetallicRoughness/baseColorFactor");
+  // RGB and alpha = 1 - transparency (0), at 0 s and 1 s.
+  int sampler = c["sampler"];
+  int out = j["animations"][0]["samplers"][sampler]["output"];
+  int in = j["animations"][0]["samplers"][sampler]["input"];
+  EXPECT_EQ(read<float>(e.model, out), (std::vector<float>{1, 0, 0, 1, 0, 0, 1, 1}));
+  EXPECT_EQ(read<float>(e.model, in), (std::vector<float>{0, 1}));
+  EXPECT_THAT(j["extensionsUsed"].get<std::vector<std::string>>(), ::testing::Contains("KHR_animation_pointer"));
+}
+
+TEST(GltfVrmlAnimation, WhatCannotBeMappedIsReportedWithItsPosition) {
+  auto e = convert(
+      "DEF T Transform { children [ DEF Touch TouchSensor {} Shape { geometry Box {} } ] }\n"
+      "DEF Clock TimeSensor { cycleInterval 1 }\n"
+      "DEF Move PositionInterpolator { key [ 0 1 ] keyValue [ 0 0 0, 1 0 0 ] }\n"
+      "DEF S Script { eventOut SFFloat f url \"javascript: function initialize() { f = 0.5; }\" }\n"
+      "DEF Lift PositionInterpolator { key [ 0 1 ] keyValue [ 0 0 0, 0 1 0 ] }\n"
+      "ROUTE Touch.touchTime TO Clock.set_startTime\n"
+      "ROUTE Clock.fraction_changed TO Move.set_fraction\n"
+      "ROUTE Move.value_changed TO T.set_translation\n"
+      "ROUTE S.f TO Lift.set_fraction\n"
+      "ROUTE Lift.value_changed TO T.set_scale\n");
+  std::string all = e.sink.formatAll();
+  EXPECT_THAT(all, ::testing::HasSubstr("test.wrl:3:11: warning: TimeSensor 'Clock' is started by an event"));
+  EXPECT_THAT(all, ::testing::HasSubstr("test.wrl:6:10: warning: PositionInterpolator 'Lift' is driven by something "
+                                        "other than a TimeSensor"));
+  // The rest still converts: the clip of Clock moves T.
+  ASSERT_EQ(e.model.animations.size(), 1u);
+  EXPECT_EQ(channelFor(e.model.animations[0], "translation").target_path, "translation");
 }
 
 }  // namespace
