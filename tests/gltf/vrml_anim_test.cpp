@@ -208,6 +208,97 @@ TEST_F(BakeWrl, InterpolatorsPlayTheTimelineWithinTolerance) {
   EXPECT_LE(worst, tol * std::sqrt(3.0) + 1e-5);
 }
 
+// The compact form's Script, run by a second ECMAScript engine (Node.js, with the few VRML
+// field classes it uses), on the weights its ScalarInterpolators give at a frame: the points it
+// sends equal the rig's pose within the weight tolerance times the offsets.
+TEST_F(BakeWrl, CompactScriptComputesThePose) {
+  std::string out = dir_ + "/c.wrl";
+  ASSERT_EQ(test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + out + " --compact --loop").status, 0);
+  DiagnosticSink sink;
+  auto rig = FaceRig::load(dir_ + "/head.rig", sink);
+  auto baked = parseVrmlFile(out, ParseOptions{}, sink);
+  ASSERT_TRUE(rig && baked) << sink.formatAll();
+  anim::AnimationFiles files;
+  for (const auto& e : fs::directory_iterator(test::sourceDir() + "/samples/anim"))
+    if (e.path().extension() == ".act") files.action_files.push_back(e.path().string());
+  files.expression_files = {test::sourceDir() + "/samples/anim/expressions.set"};
+  files.script_file = test::sourceDir() + "/samples/anim/demo.script";
+  auto animation = anim::loadAnimation(rig->expressionNames(), files, sink);
+  ASSERT_TRUE(animation) << sink.formatAll();
+  anim::WeightTimeline tl = anim::renderTimeline(animation->library, *animation->script, 30, 4);
+  // The Script's source, from the PROTO body.
+  std::string js;
+  for (const Statement& st : baked->root.statements)
+    if (st.kind == Statement::Kind::kProto && st.proto->name == "InterFaceBlend")
+      for (const Statement& b : st.proto->body.statements)
+        if (b.kind == Statement::Kind::kNode) js = b.node->value("url").strings().at(0);
+  ASSERT_EQ(js.rfind("javascript:", 0), 0u);
+  js = js.substr(11);
+  NodeKeys keys = computeNodeKeys(*baked);
+  int blends = 0;
+  for (std::size_t f : {20u, 61u, 110u}) {
+    const float fraction = timeSensorFraction(static_cast<double>(f) / 30.0, 0, 4, true);
+    PosedRig posed;
+    rig->pose(tl.frame(f), posed);
+    for (const Statement& st : baked->root.statements) {
+      if (st.kind != Statement::Kind::kNode || st.node->type->name != "InterFaceBlend") continue;
+      const Node* blend = st.node;
+      // Its weights, and the Coordinate it drives.
+      json w = json::object();
+      std::string coord_key;
+      for (const Statement& r : baked->root.statements) {
+        if (r.kind != Statement::Kind::kRoute) continue;
+        if (r.route->to == blend) {
+          const Node* si = r.route->from;
+          w[r.route->to_event] = interpolateLinear(si->value("key").floats(), si->value("keyValue").floats(), 1, fraction)[0];
+        }
+        if (r.route->from == blend) coord_key = keys.key_of.at(r.route->to);
+      }
+      std::size_t m = 0;
+      while (m < rig->meshes().size() && rig->meshes()[m].key != coord_key) ++m;
+      ASSERT_LT(m, rig->meshes().size()) << coord_key;
+      auto vec3s = [&](const char* field) {
+        json a = json::array();
+        const auto& v = blend->value(field).floats();
+        for (std::size_t i = 0; i + 2 < v.size(); i += 3) a.push_back({v[i], v[i + 1], v[i + 2]});
+        return a;
+      };
+      json data = {{"base", vec3s("base")}, {"offsets", vec3s("offsets")}, {"counts", blend->value("counts").ints()},
+                   {"indices", blend->value("indices").ints()}, {"w", w}};
+      std::string harness =
+          "class SFVec3f { constructor(x, y, z) { this.x = x; this.y = y; this.z = z; }\n"
+          "  add(o) { return new SFVec3f(this.x + o.x, this.y + o.y, this.z + o.z); }\n"
+          "  multiply(s) { return new SFVec3f(this.x * s, this.y * s, this.z * s); } }\n"
+          "class MFVec3f extends Array {}\n"
+          "const data = JSON.parse(require('fs').readFileSync(process.argv[2], 'utf8'));\n"
+          "const v3 = (a) => a.map((p) => new SFVec3f(p[0], p[1], p[2]));\n"
+          "var base = v3(data.base), offsets = v3(data.offsets), counts = data.counts, indices = data.indices;\n"
+          "var points_changed;\n" +
+          js +
+          "\ninitialize();\n"
+          "for (const [ev, v] of Object.entries(data.w)) eval(ev + '(' + v + ')');\n"
+          "eventsProcessed();\n"
+          "console.log(JSON.stringify(points_changed.map((p) => [p.x, p.y, p.z])));\n";
+      test::writeText(dir_ + "/blend.js", harness);
+      test::writeText(dir_ + "/blend.json", data.dump());
+      auto r = test::run("node " + dir_ + "/blend.js " + dir_ + "/blend.json");
+      ASSERT_EQ(r.status, 0) << r.err;
+      json pts = json::parse(r.out);
+      ASSERT_EQ(pts.size(), posed.points[m].size());
+      // The weights are within 0.001 of the timeline's, so each point within 0.001 times the
+      // sum of the offset lengths of the expressions (17 of at most about 0.3 scene units).
+      double worst = 0;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        Vec3 got(pts[i][0].get<float>(), pts[i][1].get<float>(), pts[i][2].get<float>());
+        worst = std::max<double>(worst, length(got - posed.points[m][i]));
+      }
+      EXPECT_LE(worst, 0.001 * 17 * 0.3) << coord_key << " frame " << f;
+      ++blends;
+    }
+  }
+  EXPECT_GT(blends, 3);
+}
+
 TEST_F(BakeWrl, RoundTripPlaysLikeTheDirectBake) {
   if (!fs::exists(tools() + "/node_modules/three")) FAIL() << "the npm tools are missing: run scripts/setup";
   std::string direct = dir_ + "/direct.glb", wrl = dir_ + "/rt.wrl", via = dir_ + "/via.glb";

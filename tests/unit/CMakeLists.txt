@@ -48,3 +48,7 @@ iface_add_gtest(render_cli_test
   SOURCES render/render_cli_test.cpp
   DEPS iface_render LABELS rig)
 add_dependencies(render_cli_test iface sample_head)
+
+iface_add_gtest(vrml_bake_test
+  SOURCES bake/vrml_bake_test.cpp
+  DEPS iface_vrml_bake iface_vrml97 LABELS rig)
