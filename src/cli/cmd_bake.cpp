@@ -22,7 +22,10 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 int runBake(int argc, char** argv) {
   std::vector<OptionSpec> opts = animationOptions(true);
 #if IFACE_HAVE_GLTF
-  for (const OptionSpec& o : gltfOutputOptions()) opts.push_back(o);
+  for (OptionSpec o : gltfOutputOptions()) {
+    if (o.name == "--output") o.help = "the .glb (binary), .gltf (JSON with embedded data) or .wrl (VRML97) to write";
+    opts.push_back(o);
+  }
 #else
   opts.push_back({"--output", "-o", true, false, "OUT", "the .wrl to write"});
   opts.push_back({"--quiet", "-q", false, false, "", "do not print warnings"});
