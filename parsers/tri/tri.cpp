@@ -46,7 +46,7 @@ class Reader {
   bool ints(std::vector<std::array<std::int32_t, N>>& out, std::size_t n, const char* what) {
     if ((d_.size() - pos_) / (4 * N) < n) return fail(std::string("the file ends inside ") + what);
     out.resize(n);
-    std::memcpy(out.data(), d_.data() + pos_, n * 4 * N);
+    if (n) std::memcpy(out.data(), d_.data() + pos_, n * 4 * N);  // an empty vector's data() may be null
     pos_ += n * 4 * N;
     return true;
   }

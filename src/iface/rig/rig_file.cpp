@@ -38,7 +38,7 @@ class In {
   bool vec3(Vec3& v) { return f32(v.x) && f32(v.y) && f32(v.z); }
   bool raw(void* p, std::size_t n) {
     if (d_.size() - pos_ < n) return false;
-    std::memcpy(p, d_.data() + pos_, n);
+    if (n) std::memcpy(p, d_.data() + pos_, n);  // p may be an empty vector's null data()
     pos_ += n;
     return true;
   }
