@@ -6,14 +6,15 @@ IFACE_BUILD="${IFACE_BUILD:-$IFACE_ROOT/build}"
 IFACE_JOBS="${IFACE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 
 # Debian 12 packages the build, the tests and the demo need. view3dscene brings tovrmlx3d, an
-# independent VRML reader the tests run on baked files as a separate program (nothing links it).
+# independent VRML reader the tests run on baked files as a separate program (nothing links it);
+# chromium is the web browser the tests play glTF files in (through npm's playwright-core).
 IFACE_APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   zlib1g-dev nlohmann-json3-dev libopenmesh-dev libtinygltf-dev libdraco-dev draco libeigen3-dev
   libstb-dev libmeshoptimizer-dev gltfpack
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  view3dscene
+  view3dscene chromium
 )
 
 log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }

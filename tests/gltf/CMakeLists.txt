@@ -7,7 +7,7 @@ iface_add_gtest(gltf_test
 iface_add_gtest(gltf_tools_test
   SOURCES gltf_tools_test.cpp
   DEPS iface_base nlohmann_json::nlohmann_json LABELS gltf TIMEOUT 1800)
-add_dependencies(gltf_tools_test iface gltf_test)
+add_dependencies(gltf_tools_test iface gltf_test sample_head)
 
 # VRML animation both ways: `iface bake -o .wrl` checked by our parser and Castle Game Engine's
 # tovrmlx3d; `iface convert` of interpolator graphs checked by three.js against a VRML evaluation.

@@ -248,5 +248,69 @@ TEST(GltfTools, JaneBakesWithTheDemoScript) {
   }
 }
 
+// A real web browser plays the baked sample head: Debian's Chromium (through playwright-core)
+// loads each .glb with three.js, as a web viewer does, with the Draco and meshopt decoders a viewer
+// registers, plays the clip and draws it with WebGL. The weights it applies at times between frames
+// are `iface weights` interpolated within the reduction tolerance, the face covers the frame, and
+// it moves.
+TEST(GltfBrowser, ChromiumPlaysTheBakedSampleHead) {
+  REQUIRE_TOOLS();
+  if (!fs::exists(tools() + "/node_modules/playwright-core")) FAIL() << "playwright-core is missing: run scripts/setup";
+  if (test::run("command -v chromium").status != 0) FAIL() << "chromium (Debian) is missing: run scripts/setup";
+  std::string dir = test::tempDir("gltf_browser");
+  std::string src = test::sourceDir();
+  ASSERT_EQ(test::run(iface() + " extract --dir " + test::binaryDir() + "/samples/head -o " + dir + "/head.rig").status, 0);
+  std::string anim;
+  for (const auto& e : fs::directory_iterator(src + "/samples/anim"))
+    if (e.path().extension() == ".act") anim += " --actions " + e.path().string();
+  anim += " --expressions " + src + "/samples/anim/expressions.set --script " + src +
+          "/samples/anim/demo.script --fps 30 --duration 4";
+  auto w = test::run(iface() + " weights " + dir + "/head.rig" + anim + " --json");
+  ASSERT_EQ(w.status, 0) << w.err;
+  const json frames = json::parse(w.out)["frames"];
+  const std::vector<double> times = {0.5, 1.27, 2.05, 3.9};  // Unit: seconds; most between frames.
+  double plain_covered = -1;
+  for (std::string mode : {"", "--draco", "--meshopt"}) {
+    SCOPED_TRACE("bake " + mode);
+    std::string glb = dir + "/head" + mode + ".glb";
+    ASSERT_EQ(test::run(iface() + " bake " + dir + "/head.rig" + anim + " -o " + glb + " -q " + mode).status, 0);
+    std::string t;
+    for (double x : times) t += (t.empty() ? "" : ",") + std::to_string(x);
+    auto r = test::run("node " + tools() + "/browser.mjs '" + glb + "' --times " + t + " --shots " + dir + "/shots" + mode);
+    ASSERT_EQ(r.status, 0) << r.err;
+    json got = json::parse(r.out);
+    EXPECT_EQ(got["errors"], json::array()) << "the page reported errors";
+    EXPECT_EQ(got["animations"], 1);
+    ASSERT_EQ(got["frames"].size(), times.size());
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const json& f = got["frames"][i];
+      // iface weights at t: the frames around it, linearly (LINEAR sampling), within 0.001 (the
+      // weight reduction tolerance) plus meshopt's 16-bit weight quantization where used.
+      double x = times[i] * 30;
+      std::size_t f0 = static_cast<std::size_t>(std::floor(x + 1e-9)), f1 = std::min(f0 + 1, frames.size() - 1);
+      double u = x - static_cast<double>(f0);
+      const json& a = frames[f0]["weights"];
+      const json& b = frames[f1]["weights"];
+      ASSERT_EQ(f["weights"].size(), a.size());
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        double expect = a[k].get<double>() + (b[k].get<double>() - a[k].get<double>()) * u;
+        EXPECT_NEAR(f["weights"][k].get<double>(), expect, 0.001 + 1e-4) << "t=" << times[i] << " target " << k;
+      }
+      // The face fills a good part of the frame; the compressed files draw the same face.
+      double covered = f["covered"];
+      EXPECT_GT(covered, 0.05) << "t=" << times[i];
+      EXPECT_LT(covered, 0.9) << "t=" << times[i];
+      if (mode.empty() && i == 0) plain_covered = covered;
+      if (!mode.empty() && i == 0) {
+        EXPECT_NEAR(covered, plain_covered, 0.005);
+      }
+      // And it moves: frames drawn at different times differ.
+      if (i > 0) {
+        EXPECT_GT(f["changed"].get<double>(), 0.002) << "t=" << times[i];
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace iface

@@ -1,0 +1,160 @@
+// Plays a .glb in a real web browser, as a web viewer would: Debian's Chromium, driven by
+// playwright-core, loads it with three.js's GLTFLoader, plays every clip with an AnimationMixer and
+// draws frames with WebGL (software rendering, so no GPU is needed). Nothing is fetched from the
+// network: the page, three.js and the model are served from local files by request interception.
+//
+// usage: node browser.mjs FILE.glb --times t1,t2,... [--shots DIR] [--size N]
+// prints JSON: {"renderer": ..., "errors": [...], "meshes": N, "frames": [{"time", "weights",
+//   "covered", "changed"}]} where weights are the first morphing mesh's influences, covered is the
+//   fraction of pixels the model covers and changed the fraction that differ from the frame before.
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const args = process.argv.slice(2);
+const file = args[0];
+const opt = (name, fallback) => {
+  const i = args.indexOf(name);
+  return i >= 0 ? args[i + 1] : fallback;
+};
+const times = opt('--times', '0').split(',').map(Number);
+const shots = opt('--shots', '');
+const size = Number(opt('--size', '256')); // Unit: pixels (square frame).
+const here = path.dirname(fileURLToPath(import.meta.url));
+const threeDir = path.join(here, 'node_modules/three');
+const executable = process.env.IFACE_CHROMIUM || '/usr/bin/chromium';
+
+if (!file || !fs.existsSync(file)) {
+  console.error('usage: node browser.mjs FILE.glb --times t1,t2,... [--shots DIR] [--size N]');
+  process.exit(2);
+}
+
+const page = `<!doctype html>
+<html><head><link rel="icon" href="data:,"></head><body style="margin:0;background:#000">
+<canvas id="c" width="${size}" height="${size}"></canvas>
+<script type="importmap">
+{"imports": {"three": "/three/build/three.module.js", "three/addons/": "/three/examples/jsm/"}}
+</script>
+<script type="module">
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
+import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
+window.play = async (times) => {
+  const canvas = document.getElementById('c');
+  const renderer = new THREE.WebGLRenderer({ canvas, preserveDrawingBuffer: true, antialias: false });
+  const gl = renderer.getContext();
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  // The decoders a viewer registers for KHR_draco_mesh_compression and EXT_meshopt_compression.
+  const loader = new GLTFLoader();
+  loader.setDRACOLoader(new DRACOLoader().setDecoderPath('/three/examples/jsm/libs/draco/gltf/'));
+  loader.setMeshoptDecoder(MeshoptDecoder);
+  const gltf = await loader.loadAsync('/model.glb');
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0, 0, 0);
+  scene.add(gltf.scene);
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x404040, 2.5));
+  const sun = new THREE.DirectionalLight(0xffffff, 1.5);
+  sun.position.set(1, 2, 3);
+  scene.add(sun);
+  // Frame the model as it stands, from the front (+Z), like a viewer's "fit to view".
+  gltf.scene.updateMatrixWorld(true);
+  const box = new THREE.Box3().setFromObject(gltf.scene);
+  const centre = box.getCenter(new THREE.Vector3());
+  const extent = box.getSize(new THREE.Vector3()).length();
+  const camera = new THREE.PerspectiveCamera(40, 1, extent / 100, extent * 10);
+  camera.position.set(centre.x, centre.y, centre.z + 1.3 * extent);
+  camera.lookAt(centre);
+  const mixer = new THREE.AnimationMixer(gltf.scene);
+  for (const clip of gltf.animations) {
+    const a = mixer.clipAction(clip);
+    a.setLoop(THREE.LoopOnce, 1);
+    a.clampWhenFinished = true;
+    a.play();
+  }
+  let morph = null;
+  let meshes = 0;
+  gltf.scene.traverse((o) => {
+    if (o.isMesh) meshes++;
+    if (!morph && o.isMesh && o.morphTargetInfluences) morph = o;
+  });
+  const n = canvas.width * canvas.height;
+  let previous = null;
+  const frames = [];
+  for (const t of times) {
+    mixer.setTime(t);
+    renderer.render(scene, camera);
+    const px = new Uint8Array(n * 4);
+    gl.readPixels(0, 0, canvas.width, canvas.height, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    let covered = 0;
+    let changed = 0;
+    for (let i = 0; i < n; i++) {
+      if (px[4 * i] | px[4 * i + 1] | px[4 * i + 2]) covered++;
+      if (previous && (px[4 * i] !== previous[4 * i] || px[4 * i + 1] !== previous[4 * i + 1] || px[4 * i + 2] !== previous[4 * i + 2])) changed++;
+    }
+    previous = px;
+    frames.push({ time: t, weights: morph ? Array.from(morph.morphTargetInfluences) : [], covered: covered / n,
+                  changed: changed / n, png: canvas.toDataURL('image/png') });
+  }
+  return { renderer: info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER),
+           animations: gltf.animations.length, meshes, frames };
+};
+window.ready = true;
+</script></body></html>`;
+
+const types = { '.js': 'text/javascript', '.glb': 'model/gltf-binary', '.html': 'text/html', '.wasm': 'application/wasm' };
+let browser;
+const errors = [];
+try {
+  browser = await chromium.launch({
+    executablePath: executable,
+    headless: true,
+    // As root (CI) Chromium needs --no-sandbox; WebGL runs on SwiftShader, Chromium's CPU renderer.
+    args: ['--no-sandbox', '--disable-dev-shm-usage', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
+  });
+  const context = await browser.newContext({ viewport: { width: size, height: size } });
+  const tab = await context.newPage();
+  tab.on('pageerror', (e) => errors.push(String(e)));
+  tab.on('requestfailed', (r) => errors.push(`request failed: ${r.url()} (${r.failure()?.errorText})`));
+  tab.on('console', (m) => {
+    if (m.type() === 'error') errors.push(m.text());
+  });
+  await context.route('**/*', async (route) => {
+    const url = new URL(route.request().url());
+    if (url.hostname !== 'iface.test') return route.abort(); // nothing leaves the machine
+    let body;
+    let ext;
+    if (url.pathname === '/') {
+      body = page;
+      ext = '.html';
+    } else if (url.pathname === '/model.glb') {
+      body = fs.readFileSync(file);
+      ext = '.glb';
+    } else if (url.pathname.startsWith('/three/')) {
+      const p = path.normalize(path.join(threeDir, url.pathname.slice('/three/'.length)));
+      if (!p.startsWith(threeDir) || !fs.existsSync(p)) return route.fulfill({ status: 404, body: '' });
+      body = fs.readFileSync(p);
+      ext = path.extname(p);
+    } else {
+      return route.fulfill({ status: 404, body: '' });
+    }
+    return route.fulfill({ status: 200, body, contentType: types[ext] || 'application/octet-stream' });
+  });
+  await tab.goto('http://iface.test/');
+  await tab.waitForFunction(() => window.ready === true, null, { timeout: 60000 });
+  const result = await tab.evaluate((t) => window.play(t), times);
+  if (shots) {
+    fs.mkdirSync(shots, { recursive: true });
+    result.frames.forEach((f, i) => fs.writeFileSync(path.join(shots, `frame${i}.png`), Buffer.from(f.png.split(',')[1], 'base64')));
+  }
+  for (const f of result.frames) delete f.png;
+  result.errors = errors;
+  console.log(JSON.stringify(result));
+} catch (e) {
+  console.error(`browser.mjs: ${e.message || e}`);
+  if (errors.length) console.error(errors.join('\n'));
+  process.exitCode = 1;
+} finally {
+  if (browser) await browser.close();
+}
