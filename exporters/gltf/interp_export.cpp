@@ -137,6 +137,15 @@ void Builder::exportAnimation() {
       }
       Vec3 center = v3(xf->value("center"));
       bool folds = !(center == Vec3{}) && rotates;
+      // With a scaleOrientation the Transform is three glTF nodes, and the innermost one holds
+      // -SR^-1 C, which these channels do not animate: moving center or scaleOrientation would
+      // come out wrong, so those tracks are dropped with a warning (translation, rotation and
+      // scale still play).
+      if (rec->second.split)
+        for (const AnimTrack* t : xt)
+          if (t->field == "center" || t->field == "scaleOrientation")
+            sink.warning(t->interp->loc, label(t->interp) + " animates the " + t->field + " of a Transform with a "
+                                         "scaleOrientation: not carried into glTF (its inner node is not animated)");
       std::vector<float> fr(keyset.begin(), keyset.end());
       if (folds) {  // a key every 1/60 s in between, so that the folded translation follows
         std::set<float> dense(fr.begin(), fr.end());
@@ -145,8 +154,9 @@ void Builder::exportAnimation() {
         fr.assign(dense.begin(), dense.end());
       }
       auto fieldAt = [&](const std::string& field, float f, const FieldValue& fallback) -> std::vector<float> {
+        bool dropped = rec->second.split && (field == "center" || field == "scaleOrientation");
         for (const AnimTrack* t : xt)
-          if (t->field == field) {
+          if (t->field == field && !dropped) {
             const auto& key = t->interp->value("key").floats();
             const auto& kv = t->interp->value("keyValue").floats();
             if (t->interp->type->name == "OrientationInterpolator") {

@@ -329,5 +329,28 @@ TEST(GltfVrmlAnimation, WhatCannotBeMappedIsReportedWithItsPosition) {
   EXPECT_EQ(channelFor(e.model.animations[0], "translation").target_path, "translation");
 }
 
+TEST(GltfVrmlAnimation, ScaleOrientationTracksAreReportedNotBent) {
+  auto e = convert(
+      "DEF T Transform { scale 2 1 1 scaleOrientation 0 0 1 0.5 children Shape { geometry Box {} } }\n"
+      "DEF Clock TimeSensor { cycleInterval 1 loop TRUE }\n"
+      "DEF Spin OrientationInterpolator { key [ 0 1 ] keyValue [ 0 0 1 0, 0 0 1 1 ] }\n"
+      "DEF Twist OrientationInterpolator { key [ 0 1 ] keyValue [ 0 0 1 0.5, 0 0 1 1 ] }\n"
+      "ROUTE Clock.fraction_changed TO Spin.set_fraction\n"
+      "ROUTE Clock.fraction_changed TO Twist.set_fraction\n"
+      "ROUTE Spin.value_changed TO T.set_rotation\n"
+      "ROUTE Twist.value_changed TO T.set_scaleOrientation\n");
+  EXPECT_THAT(e.sink.formatAll(), ::testing::HasSubstr("test.wrl:5:11: warning: OrientationInterpolator 'Twist' animates the "
+                                                       "scaleOrientation of a Transform with a scaleOrientation"));
+  // The rotation still plays: at 1 s the outer node turns by rotation x scaleOrientation =
+  // 1 + 0.5 rad about Z (the scaleOrientation held at its own value).
+  ASSERT_EQ(e.model.animations.size(), 1u);
+  const auto& a = e.model.animations[0];
+  const auto& r = channelFor(a, "rotation");
+  auto q = read<float>(e.model, a.samplers[static_cast<std::size_t>(r.sampler)].output);
+  ASSERT_EQ(q.size(), 8u);
+  EXPECT_NEAR(q[6], std::sin(0.75), 1e-6);
+  EXPECT_NEAR(q[7], std::cos(0.75), 1e-6);
+}
+
 }  // namespace
 }  // namespace iface
