@@ -12,6 +12,7 @@
 #include "iface/geom/flatten.h"
 #include "iface/rig/normals.h"
 #include "iface/scene/interpolate.h"
+#include "iface/scene/field_values.h"
 
 namespace iface::gltf_detail {
 
@@ -26,7 +27,6 @@ bool isTimeSensor(const Node* n) { return n->type->builtin && n->type->name == "
 
 std::string label(const Node* n) { return n->type->name + (n->def_name.empty() ? "" : " '" + n->def_name + "'"); }
 
-Vec3 v3(const FieldValue& v) { return {v.floats()[0], v.floats()[1], v.floats()[2]}; }
 Quat q4(const std::array<float, 4>& a) { return Quat::fromAxisAngle(a[0], a[1], a[2], a[3]); }
 
 }  // namespace
@@ -135,7 +135,7 @@ void Builder::exportAnimation() {
         for (float k : t->interp->value("key").floats()) keyset.insert(std::clamp(k, 0.0f, 1.0f));
         rotates = rotates || t->field == "rotation" || t->field == "scaleOrientation";
       }
-      Vec3 center = v3(xf->value("center"));
+      Vec3 center = vec3Of(xf->value("center"));
       bool folds = !(center == Vec3{}) && rotates;
       // With a scaleOrientation the Transform is three glTF nodes, and the innermost one holds
       // -SR^-1 C, which these channels do not animate: moving center or scaleOrientation would

@@ -14,6 +14,7 @@
 #include "iface/render/image.h"
 #include "iface/scene/expand.h"
 #include "parsers/vrml97/urls.h"
+#include "iface/scene/field_values.h"
 
 namespace iface::gltf_detail {
 
@@ -21,11 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Vec3 v3(const FieldValue& v) { return {v.floats()[0], v.floats()[1], v.floats()[2]}; }
-Quat q4(const FieldValue& v) {
-  const auto& f = v.floats();
-  return Quat::fromAxisAngle(f[0], f[1], f[2], f[3]);
-}
 std::vector<double> dvec(const Vec3& v) { return {v.x, v.y, v.z}; }
 std::vector<double> dquat(const Quat& q0) {
   Quat q = q0.normalized();
@@ -149,7 +145,7 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool& unlit) {
     useExtension("KHR_materials_unlit");
   } else {
     m.name = mat->def_name;
-    Vec3 d = v3(mat->value("diffuseColor"));
+    Vec3 d = vec3Of(mat->value("diffuseColor"));
     float transparency = mat->value("transparency").asFloat();
     // Colour nodes replace the diffuse colour (clause 6.23): the factor becomes white.
     if (has_colors) d = Vec3(1, 1, 1);
@@ -157,7 +153,7 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool& unlit) {
     m.pbrMetallicRoughness.metallicFactor = 0;
     double n = 128.0 * mat->value("shininess").asFloat();
     m.pbrMetallicRoughness.roughnessFactor = std::clamp(std::sqrt(std::sqrt(2.0 / (n + 2.0))), 0.0, 1.0);
-    Vec3 e = v3(mat->value("emissiveColor"));
+    Vec3 e = vec3Of(mat->value("emissiveColor"));
     m.emissiveFactor = {e.x, e.y, e.z};
     if (transparency > 0) m.alphaMode = "BLEND";
   }
@@ -430,7 +426,7 @@ int Builder::exportShape(const Node* shape) {
 int Builder::exportLight(const Node* n) {
   tinygltf::Light l;
   l.name = n->def_name;
-  Vec3 c = v3(n->value("color"));
+  Vec3 c = vec3Of(n->value("color"));
   l.color = {c.x, c.y, c.z};
   l.intensity = n->value("intensity").asFloat();
   const std::string& t = n->type->name;
@@ -451,9 +447,9 @@ int Builder::exportLight(const Node* n) {
   // glTF lights shine down their node's -Z; VRML's carry a location and a direction.
   tinygltf::Node node;
   node.name = nodeName(n);
-  if (t != "DirectionalLight") node.translation = dvec(v3(n->value("location")));
+  if (t != "DirectionalLight") node.translation = dvec(vec3Of(n->value("location")));
   if (t != "PointLight") {
-    Vec3 d = normalize(v3(n->value("direction")));
+    Vec3 d = normalize(vec3Of(n->value("direction")));
     Vec3 from(0, 0, -1);
     Vec3 axis = cross(from, d);
     double angle = std::acos(std::clamp(static_cast<double>(dot(from, d)), -1.0, 1.0));
@@ -482,8 +478,8 @@ int Builder::exportViewpoint(const Node* n) {
   tinygltf::Node node;
   node.name = n->def_name.empty() ? cam.name : n->def_name;
   node.camera = static_cast<int>(model.cameras.size() - 1);
-  node.translation = dvec(v3(n->value("position")));
-  Quat q = q4(n->value("orientation"));
+  node.translation = dvec(vec3Of(n->value("position")));
+  Quat q = rotationOf(n->value("orientation"));
   if (!isIdentity(q)) node.rotation = dquat(q);
   model.nodes.push_back(node);
   return static_cast<int>(model.nodes.size() - 1);
@@ -496,11 +492,11 @@ int Builder::exportViewpoint(const Node* n) {
 int Builder::exportTransform(const Node* n, int depth) {
   TransformRecord rec;
   rec.vrml = n;
-  Vec3 t = v3(n->value("translation"));
-  Quat r = q4(n->value("rotation"));
-  Vec3 s = v3(n->value("scale"));
-  rec.center = v3(n->value("center"));
-  rec.scale_orientation = q4(n->value("scaleOrientation"));
+  Vec3 t = vec3Of(n->value("translation"));
+  Quat r = rotationOf(n->value("rotation"));
+  Vec3 s = vec3Of(n->value("scale"));
+  rec.center = vec3Of(n->value("center"));
+  rec.scale_orientation = rotationOf(n->value("scaleOrientation"));
   rec.split = !isIdentity(rec.scale_orientation);
   std::vector<int> kids;
   exportChildren(n->value("children"), kids, depth);

@@ -1,4 +1,5 @@
 #include "iface/geom/flatten.h"
+#include "iface/scene/field_values.h"
 
 #include <algorithm>
 
@@ -6,32 +7,19 @@ namespace iface {
 
 namespace {
 
-Vec3 vec3(const FieldValue& v) {
-  const auto& f = v.floats();
-  return {f[0], f[1], f[2]};
-}
-
-Quat rot(const FieldValue& v) {
-  const auto& f = v.floats();
-  return Quat::fromAxisAngle(f[0], f[1], f[2], f[3]);
-}
-
-class Flattener {
+class Walker {
  public:
-  Flattener(const Scene& s, const FlattenOptions& o, std::vector<DrawItem>& out) : scene_(s), opts_(o), out_(out) {}
+  Walker(const Scene& s, const FlattenOptions& o, const SceneVisitor& visit) : scene_(s), opts_(o), visit_(visit) {}
 
   void node(const Node* n, const Mat4& m, int depth) {
     if (!n || depth > 1024) return;
     if (std::find(stack_.begin(), stack_.end(), n) != stack_.end()) return;  // defensive: no cycles
     const std::string& t = n->type->name;
     if (!n->type->builtin) return;  // an unexpanded PROTO instance: nothing known to draw
-    if (t == "Shape") {
-      DrawItem d;
-      d.shape = n;
-      d.geometry = n->child("geometry");
-      d.world = m;
-      d.ancestors = stack_;
-      out_.push_back(std::move(d));
+    const bool groups = t == "Transform" || t == "Group" || t == "Anchor" || t == "Billboard" || t == "Collision" ||
+                        t == "Switch" || t == "LOD" || t == "Inline";
+    if (!groups) {
+      visit_(*n, m, stack_);
       return;
     }
     stack_.push_back(n);
@@ -62,21 +50,28 @@ class Flattener {
  private:
   const Scene& scene_;
   const FlattenOptions& opts_;
-  std::vector<DrawItem>& out_;
+  const SceneVisitor& visit_;
   std::vector<const Node*> stack_;
 };
 
 }  // namespace
 
 Mat4 transformMatrix(const Node& n) {
-  return vrmlTransform(vec3(n.value("translation")), rot(n.value("rotation")), vec3(n.value("scale")),
-                       rot(n.value("scaleOrientation")), vec3(n.value("center")));
+  return vrmlTransform(vec3Of(n.value("translation")), rotationOf(n.value("rotation")), vec3Of(n.value("scale")),
+                       rotationOf(n.value("scaleOrientation")), vec3Of(n.value("center")));
+}
+
+void walkScene(const Scene& scene, const FlattenOptions& opts, const SceneVisitor& visit) {
+  Walker w(scene, opts, visit);
+  for (const Node* n : scene.root.rootNodes()) w.node(n, Mat4::identity(), 0);
 }
 
 std::vector<DrawItem> flattenScene(const Scene& scene, const FlattenOptions& opts) {
   std::vector<DrawItem> out;
-  Flattener f(scene, opts, out);
-  for (const Node* n : scene.root.rootNodes()) f.node(n, Mat4::identity(), 0);
+  walkScene(scene, opts, [&](const Node& n, const Mat4& world, const std::vector<const Node*>& ancestors) {
+    if (n.type->name != "Shape") return;
+    out.push_back({&n, n.child("geometry"), world, ancestors});
+  });
   return out;
 }
 

@@ -3,6 +3,7 @@
 // because it draws nothing or cannot be followed.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,12 @@ struct FlattenOptions {
   // Follow Inline nodes whose files the parser loaded (Scene::inlined).
   bool follow_inlines = true;
 };
+
+// Every drawable or environment node below the grouping nodes (Shape, lights, Viewpoint,
+// Background, ...), in document order, with its world matrix and the grouping nodes from the root
+// down to it. Grouping follows the rules of flattenScene.
+using SceneVisitor = std::function<void(const Node& leaf, const Mat4& world, const std::vector<const Node*>& ancestors)>;
+void walkScene(const Scene& scene, const FlattenOptions& opts, const SceneVisitor& visit);
 
 // Shapes in document order. Switch shows its chosen child (whichChoice), LOD its first level,
 // Collision its children (not its proxy), Billboard and Anchor their children.

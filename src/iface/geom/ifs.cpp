@@ -6,6 +6,7 @@
 
 #include "iface/geom/mesh.h"
 #include "iface/scene/node.h"
+#include "iface/scene/field_values.h"
 
 namespace iface {
 
@@ -176,14 +177,6 @@ std::vector<std::array<std::uint32_t, 3>> triangulatePolygon(const std::vector<V
 
 namespace {
 
-std::vector<Vec3> vec3s(const FieldValue& v) {
-  std::vector<Vec3> out;
-  const auto& f = v.floats();
-  out.reserve(f.size() / 3);
-  for (std::size_t i = 0; i + 2 < f.size(); i += 3) out.push_back({f[i], f[i + 1], f[i + 2]});
-  return out;
-}
-
 struct VertexKey {
   std::uint32_t coord;
   float n[3];
@@ -204,7 +197,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
   const float crease = ifs.value("creaseAngle").asFloat();
   const Node* coord = ifs.child("coord");
   if (!coord) return m;
-  std::vector<Vec3> points = opts.points_override ? *opts.points_override : vec3s(coord->value("point"));
+  std::vector<Vec3> points = opts.points_override ? *opts.points_override : vec3sOf(coord->value("point"));
   const auto& ci = ifs.value("coordIndex").ints();
 
   // Faces, flat, with the coordIndex position of each corner (per-vertex index arrays follow it).
@@ -253,7 +246,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
   const Node* normal = ifs.child("normal");
   const bool npv = ifs.value("normalPerVertex").asBool();
   if (normal) {
-    std::vector<Vec3> vectors = opts.normals_override ? *opts.normals_override : vec3s(normal->value("vector"));
+    std::vector<Vec3> vectors = opts.normals_override ? *opts.normals_override : vec3sOf(normal->value("vector"));
     const auto& ni = ifs.value("normalIndex").ints();
     bool warned = false;
     corner_normals.reserve(ncorners);
@@ -284,7 +277,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
   std::vector<Vec3> palette;
   std::vector<std::int32_t> corner_color;
   if (const Node* color = ifs.child("color")) {
-    palette = vec3s(color->value("color"));
+    palette = vec3sOf(color->value("color"));
     const auto& cix = ifs.value("colorIndex").ints();
     const bool cpv = ifs.value("colorPerVertex").asBool();
     corner_color.reserve(ncorners);

@@ -17,6 +17,7 @@
 #include "iface/geom/mesh.h"
 #include "iface/render/texture.h"
 #include "iface/scene/expand.h"
+#include "iface/scene/field_values.h"
 
 namespace iface {
 
@@ -43,11 +44,6 @@ struct SceneEnv {
   bool other_lights = false;      // PointLight or SpotLight seen (not drawn)
 };
 
-Vec3 vec3Of(const FieldValue& v) {
-  const auto& f = v.floats();
-  return f.size() >= 3 ? Vec3{f[0], f[1], f[2]} : Vec3{};
-}
-
 // A rotation from an orthonormal basis (the columns of the rotation matrix).
 Quat quatFromBasis(const Vec3& r, const Vec3& u, const Vec3& b) {
   double m00 = r.x, m01 = u.x, m02 = b.x, m10 = r.y, m11 = u.y, m12 = b.y, m20 = r.z, m21 = u.z, m22 = b.z;
@@ -69,88 +65,54 @@ Quat quatFromBasis(const Vec3& r, const Vec3& u, const Vec3& b) {
   return q.normalized();
 }
 
-// Walks the grouping nodes the way flattenScene does (clause 4.4.3), collecting the rest.
-class EnvWalker {
- public:
-  EnvWalker(const Scene& s, SceneEnv& env) : scene_(s), env_(env) {}
-
-  void node(const Node* n, const Mat4& m, int depth) {
-    if (!n || depth > 1024 || !n->type->builtin) return;
-    if (std::find(stack_.begin(), stack_.end(), n) != stack_.end()) return;
-    const std::string& t = n->type->name;
-    if (t == "DirectionalLight") {
-      if (!n->value("on").asBool()) return;
-      Vec3 c = vec3Of(n->value("color"));
-      SceneLight l;
-      l.direction = normalize(m.transformVector(vec3Of(n->value("direction"))));
-      if (length(l.direction) == 0) return;
-      l.color = c * std::clamp(n->value("intensity").asFloat(), 0.0f, 1.0f);
-      l.ambient = c * std::clamp(n->value("ambientIntensity").asFloat(), 0.0f, 1.0f);
-      l.scope = stack_.empty() ? nullptr : stack_.back();
-      env_.lights.push_back(l);
-      return;
-    }
-    if (t == "PointLight" || t == "SpotLight") {
-      env_.other_lights = env_.other_lights || n->value("on").asBool();
-      return;
-    }
-    if (t == "Viewpoint") {
-      if (env_.viewpoint) return;
-      const auto& r = n->value("orientation").floats();
-      Quat q = Quat::fromAxisAngle(r[0], r[1], r[2], r[3]);
-      Vec3 fwd = normalize(m.transformVector(q.rotate({0, 0, -1})));
-      Vec3 up = normalize(m.transformVector(q.rotate({0, 1, 0})));
-      Vec3 back = -fwd;
-      Vec3 right = normalize(cross(up, back));
-      if (length(fwd) == 0 || length(right) == 0) return;
-      up = cross(back, right);
-      Camera c;
-      c.position = m.transformPoint(vec3Of(n->value("position")));
-      c.orientation = quatFromBasis(right, up, back);
-      float fov = n->value("fieldOfView").asFloat();
-      c.field_of_view = (fov > 0 && fov < kPi) ? fov : 0.785398f;
-      env_.viewpoint = c;
-      return;
-    }
-    if (t == "NavigationInfo") {
-      if (!env_.headlight) env_.headlight = n->value("headlight").asBool();
-      return;
-    }
-    if (t == "Background") {
-      const auto& sky = n->value("skyColor").floats();
-      if (!env_.sky && sky.size() >= 3) env_.sky = Vec3{sky[0], sky[1], sky[2]};
-      return;
-    }
-    stack_.push_back(n);
-    if (t == "Transform") {
-      children(n->value("children"), m * transformMatrix(*n), depth);
-    } else if (t == "Group" || t == "Anchor" || t == "Billboard" || t == "Collision") {
-      children(n->value("children"), m, depth);
-    } else if (t == "Switch") {
-      int which = n->value("whichChoice").asInt();
-      const auto& choice = n->value("choice").nodes();
-      if (which >= 0 && static_cast<std::size_t>(which) < choice.size())
-        node(choice[static_cast<std::size_t>(which)], m, depth + 1);
-    } else if (t == "LOD") {
-      const auto& level = n->value("level").nodes();
-      if (!level.empty()) node(level[0], m, depth + 1);
-    } else if (t == "Inline") {
-      for (const auto& [inl, sub] : scene_.inlined)
-        if (inl == n)
-          for (const Node* r : sub->root.rootNodes()) node(r, m, depth + 1);
-    }
-    stack_.pop_back();
+// The environment a scene sets (lights, the first Viewpoint, NavigationInfo, Background), from
+// the nodes walkScene reaches (clause 4.4.3). A light's scope is the group that holds it.
+void collectEnv(const Node& n, const Mat4& m, const std::vector<const Node*>& ancestors, SceneEnv& env) {
+  const std::string& t = n.type->name;
+  if (t == "DirectionalLight") {
+    if (!n.value("on").asBool()) return;
+    Vec3 c = vec3Of(n.value("color"));
+    SceneLight l;
+    l.direction = normalize(m.transformVector(vec3Of(n.value("direction"))));
+    if (length(l.direction) == 0) return;
+    l.color = c * std::clamp(n.value("intensity").asFloat(), 0.0f, 1.0f);
+    l.ambient = c * std::clamp(n.value("ambientIntensity").asFloat(), 0.0f, 1.0f);
+    l.scope = ancestors.empty() ? nullptr : ancestors.back();
+    env.lights.push_back(l);
+    return;
   }
-
-  void children(const FieldValue& v, const Mat4& m, int depth) {
-    for (const Node* c : v.nodes()) node(c, m, depth + 1);
+  if (t == "PointLight" || t == "SpotLight") {
+    env.other_lights = env.other_lights || n.value("on").asBool();
+    return;
   }
-
- private:
-  const Scene& scene_;
-  SceneEnv& env_;
-  std::vector<const Node*> stack_;
-};
+  if (t == "Viewpoint") {
+    if (env.viewpoint) return;
+    const auto& r = n.value("orientation").floats();
+    Quat q = Quat::fromAxisAngle(r[0], r[1], r[2], r[3]);
+    Vec3 fwd = normalize(m.transformVector(q.rotate({0, 0, -1})));
+    Vec3 up = normalize(m.transformVector(q.rotate({0, 1, 0})));
+    Vec3 back = -fwd;
+    Vec3 right = normalize(cross(up, back));
+    if (length(fwd) == 0 || length(right) == 0) return;
+    up = cross(back, right);
+    Camera c;
+    c.position = m.transformPoint(vec3Of(n.value("position")));
+    c.orientation = quatFromBasis(right, up, back);
+    float fov = n.value("fieldOfView").asFloat();
+    c.field_of_view = (fov > 0 && fov < kPi) ? fov : 0.785398f;
+    env.viewpoint = c;
+    return;
+  }
+  if (t == "NavigationInfo") {
+    if (!env.headlight) env.headlight = n.value("headlight").asBool();
+    return;
+  }
+  if (t == "Background") {
+    const auto& sky = n.value("skyColor").floats();
+    if (!env.sky && sky.size() >= 3) env.sky = Vec3{sky[0], sky[1], sky[2]};
+    return;
+  }
+}
 
 // ---------------------------------------------------------------------------------------------
 // Shapes, triangulated, in world space, with what their Appearance says.
@@ -220,10 +182,13 @@ PreparedScene prepare(const Scene& scene, const std::string& base_dir, Diagnosti
   if (!base_dir.empty()) ps.textures = std::make_unique<TextureCache>(base_dir);
   ps.expanded = expandPrototypes(scene, sink);
   const Scene& s = ps.expanded ? *ps.expanded : scene;
-  EnvWalker walker(s, ps.env);
-  for (const Node* n : s.root.rootNodes()) walker.node(n, Mat4::identity(), 0);
+  std::vector<DrawItem> shapes;
+  walkScene(s, FlattenOptions{}, [&](const Node& n, const Mat4& m, const std::vector<const Node*>& ancestors) {
+    if (n.type->name == "Shape") shapes.push_back({&n, n.child("geometry"), m, ancestors});
+    else collectEnv(n, m, ancestors, ps.env);
+  });
   std::set<std::string> skipped;
-  for (const DrawItem& d : flattenScene(s)) {
+  for (const DrawItem& d : shapes) {
     if (!d.geometry) continue;
     Prepared p;
     if (!buildGeometry(*d.geometry, p.mesh, sink)) {

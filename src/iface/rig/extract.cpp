@@ -9,6 +9,7 @@
 #include "iface/rig/rig.h"
 #include "iface/scene/expand.h"
 #include "parsers/vrml97/parser.h"
+#include "iface/scene/field_values.h"
 
 namespace iface {
 
@@ -16,14 +17,6 @@ namespace {
 
 std::string where(const SourceLoc& l) {
   return fileName(l.file) + ":" + std::to_string(l.line) + ":" + std::to_string(l.col);
-}
-
-std::vector<Vec3> vec3s(const FieldValue& v) {
-  std::vector<Vec3> out;
-  const auto& f = v.floats();
-  out.reserve(f.size() / 3);
-  for (std::size_t i = 0; i + 2 < f.size(); i += 3) out.push_back({f[i], f[i + 1], f[i + 2]});
-  return out;
 }
 
 float diagonalOf(const std::vector<Vec3>& pts) {
@@ -35,12 +28,6 @@ float diagonalOf(const std::vector<Vec3>& pts) {
       hi[a] = std::max(hi[a], p[a]);
     }
   return length(hi - lo);
-}
-
-Vec3 v3(const FieldValue& v) { return {v.floats()[0], v.floats()[1], v.floats()[2]}; }
-Quat q4(const FieldValue& v) {
-  const auto& f = v.floats();
-  return Quat::fromAxisAngle(f[0], f[1], f[2], f[3]);
 }
 
 bool isIndexField(const std::string& name) {
@@ -110,7 +97,7 @@ class RigBuilder {
         RigMesh m;
         m.key = key;
         m.is_normal = t == "Normal";
-        m.points = vec3s(n->value(m.is_normal ? "vector" : "point"));
+        m.points = vec3sOf(n->value(m.is_normal ? "vector" : "point"));
         // Normals are unit vectors: their tolerance is relative to 1.
         m.diagonal = m.is_normal ? 1.0f : diagonalOf(m.points);
         mesh_index_[n] = static_cast<std::uint32_t>(rig_->meshes_.size());
@@ -118,11 +105,11 @@ class RigBuilder {
       } else if (t == "Transform") {
         RigTransform x;
         x.key = key;
-        x.translation = v3(n->value("translation"));
-        x.rotation = q4(n->value("rotation"));
-        x.scale = v3(n->value("scale"));
-        x.scale_orientation = q4(n->value("scaleOrientation"));
-        x.center = v3(n->value("center"));
+        x.translation = vec3Of(n->value("translation"));
+        x.rotation = rotationOf(n->value("rotation"));
+        x.scale = vec3Of(n->value("scale"));
+        x.scale_orientation = rotationOf(n->value("scaleOrientation"));
+        x.center = vec3Of(n->value("center"));
         transform_index_[n] = static_cast<std::uint32_t>(rig_->transforms_.size());
         rig_->transforms_.push_back(x);
         for (const Vec3& p : {x.translation, x.center}) scene_extent_ = std::max(scene_extent_, length(p));
@@ -248,9 +235,9 @@ class RigBuilder {
   void compareTransform(const std::string& key, const Node* c, const Node* e, Expression& ex) {
     std::uint32_t ti = transform_index_.at(c);
     const RigTransform& base = rig_->transforms_[ti];
-    Vec3 te = v3(e->value("translation"));
-    Quat qe = q4(e->value("rotation"));
-    Vec3 se = v3(e->value("scale"));
+    Vec3 te = vec3Of(e->value("translation"));
+    Quat qe = rotationOf(e->value("rotation"));
+    Vec3 se = vec3Of(e->value("scale"));
     RigidDelta rd;
     rd.transform = ti;
     rd.translation = te - base.translation;
