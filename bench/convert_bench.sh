@@ -14,23 +14,12 @@ tmp="$build/bench-tmp"
 mkdir -p "$tmp"
 "$build/bin/parse_bench" --write-big "$tmp/big.wrl" >/dev/null
 
-best() {  # best wall time of a command over $runs runs, in seconds
-  local b=999999 t
-  for _ in $(seq "$runs"); do
-    local s e
-    s=$(date +%s.%N)
-    "$@" >/dev/null 2>&1
-    e=$(date +%s.%N)
-    t=$(echo "$e - $s" | bc -l)
-    if (( $(echo "$t < $b" | bc -l) )); then b=$t; fi
-  done
-  echo "$b"
-}
+source "$root/bench/lib.sh"
 
-ours=$(best "$build/bin/iface" convert "$tmp/big.wrl" -o "$tmp/big.glb")
+ours=$(best "$runs" "$build/bin/iface" convert "$tmp/big.wrl" -o "$tmp/big.glb")
 printf 'iface convert: %.3f s (best of %s), %s bytes out\n' "$ours" "$runs" "$(stat -c %s "$tmp/big.glb")"
 if command -v blender >/dev/null 2>&1; then
-  theirs=$(best blender -b -noaudio -P "$root/bench/blender_convert.py" -- "$tmp/big.wrl" "$tmp/big_blender.glb")
+  theirs=$(best "$runs" blender -b -noaudio -P "$root/bench/blender_convert.py" -- "$tmp/big.wrl" "$tmp/big_blender.glb")
   printf 'Blender 3.4 (X3D import + glTF export): %.3f s (best of %s), %s bytes out\n' "$theirs" "$runs" \
     "$(stat -c %s "$tmp/big_blender.glb")"
   printf 'ratio: iface is %.1fx faster (target >= 50x)\n' "$(echo "$theirs / $ours" | bc -l)"

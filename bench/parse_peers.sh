@@ -14,18 +14,7 @@ tmp="$build/bench-tmp"
 mkdir -p "$tmp"
 "$build/bin/parse_bench" --write-big "$tmp/big.wrl" >/dev/null
 
-best() {  # best wall time of a command over $runs runs, in seconds
-  local b=999999 t
-  for _ in $(seq "$runs"); do
-    local s e
-    s=$(date +%s.%N)
-    "$@" >/dev/null 2>&1
-    e=$(date +%s.%N)
-    t=$(echo "$e - $s" | bc -l)
-    if (( $(echo "$t < $b" | bc -l) )); then b=$t; fi
-  done
-  echo "$b"
-}
+source "$root/bench/lib.sh"
 
 files=("$tmp/big.wrl")
 kicad="$root/../shared/corpus/kicad-packages3d"
@@ -35,10 +24,10 @@ if [ -d "$kicad" ]; then
 fi
 for f in "${files[@]}"; do
   size=$(stat -c %s "$f")
-  ours=$(best "$build/bin/iface" check "$f")
+  ours=$(best "$runs" "$build/bin/iface" check "$f")
   printf '%s (%s bytes)\n  iface check: %.3f s (best of %s)\n' "$(basename "$f")" "$size" "$ours" "$runs"
   if command -v tovrmlx3d >/dev/null 2>&1; then
-    theirs=$(best tovrmlx3d "$f")
+    theirs=$(best "$runs" tovrmlx3d "$f")
     printf '  tovrmlx3d:   %.3f s (best of %s)\n  ratio: iface is %.1fx faster\n' "$theirs" "$runs" \
       "$(echo "$theirs / $ours" | bc -l)"
   else

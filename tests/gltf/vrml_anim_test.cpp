@@ -140,6 +140,23 @@ class BakeWrl : public ::testing::Test {
     anim_ += " --expressions " + src + "/samples/anim/expressions.set --script " + src +
              "/samples/anim/demo.script --fps 30 --duration 4";
   }
+  // The weight timeline the bakes above play (the sample scene, 30 fps, 4 s), rendered here by the
+  // animator library itself.
+  bool timeline(const FaceRig& rig, anim::WeightTimeline& out) {
+    anim::AnimationFiles files;
+    for (const auto& e : fs::directory_iterator(test::sourceDir() + "/samples/anim"))
+      if (e.path().extension() == ".act") files.action_files.push_back(e.path().string());
+    files.expression_files = {test::sourceDir() + "/samples/anim/expressions.set"};
+    files.script_file = test::sourceDir() + "/samples/anim/demo.script";
+    DiagnosticSink sink;
+    auto animation = anim::loadAnimation(rig.expressionNames(), files, sink);
+    if (!animation) {
+      ADD_FAILURE() << sink.formatAll();
+      return false;
+    }
+    out = anim::renderTimeline(animation->library, *animation->script, 30, 4);
+    return true;
+  }
   std::string dir_, anim_;
 };
 
@@ -173,14 +190,8 @@ TEST_F(BakeWrl, InterpolatorsPlayTheTimelineWithinTolerance) {
   auto rig = FaceRig::load(dir_ + "/head.rig", sink);
   auto baked = parseVrmlFile(out, ParseOptions{}, sink);
   ASSERT_TRUE(rig && baked) << sink.formatAll();
-  anim::AnimationFiles files;
-  for (const auto& e : fs::directory_iterator(test::sourceDir() + "/samples/anim"))
-    if (e.path().extension() == ".act") files.action_files.push_back(e.path().string());
-  files.expression_files = {test::sourceDir() + "/samples/anim/expressions.set"};
-  files.script_file = test::sourceDir() + "/samples/anim/demo.script";
-  auto animation = anim::loadAnimation(rig->expressionNames(), files, sink);
-  ASSERT_TRUE(animation) << sink.formatAll();
-  anim::WeightTimeline tl = anim::renderTimeline(animation->library, *animation->script, 30, 4);
+  anim::WeightTimeline tl;
+  ASSERT_TRUE(timeline(*rig, tl));
   ASSERT_EQ(tl.frames, 121u);
   NodeKeys keys = computeNodeKeys(*baked);
   PosedRig posed;
@@ -218,14 +229,8 @@ TEST_F(BakeWrl, CompactScriptComputesThePose) {
   auto rig = FaceRig::load(dir_ + "/head.rig", sink);
   auto baked = parseVrmlFile(out, ParseOptions{}, sink);
   ASSERT_TRUE(rig && baked) << sink.formatAll();
-  anim::AnimationFiles files;
-  for (const auto& e : fs::directory_iterator(test::sourceDir() + "/samples/anim"))
-    if (e.path().extension() == ".act") files.action_files.push_back(e.path().string());
-  files.expression_files = {test::sourceDir() + "/samples/anim/expressions.set"};
-  files.script_file = test::sourceDir() + "/samples/anim/demo.script";
-  auto animation = anim::loadAnimation(rig->expressionNames(), files, sink);
-  ASSERT_TRUE(animation) << sink.formatAll();
-  anim::WeightTimeline tl = anim::renderTimeline(animation->library, *animation->script, 30, 4);
+  anim::WeightTimeline tl;
+  ASSERT_TRUE(timeline(*rig, tl));
   // The Script's source, from the PROTO body.
   std::string js;
   for (const Statement& st : baked->root.statements)
