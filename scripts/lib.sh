@@ -9,7 +9,7 @@ IFACE_JOBS="${IFACE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # independent VRML reader the tests run on baked files as a separate program (nothing links it);
 # chromium is the web browser the tests play glTF files in (through npm's playwright-core).
 IFACE_APT_PACKAGES=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   zlib1g-dev nlohmann-json3-dev libopenmesh-dev libtinygltf-dev libdraco-dev draco libeigen3-dev
   libstb-dev libmeshoptimizer-dev gltfpack
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -61,6 +61,11 @@ configure_and_build() {
     if [ "$a" = "--" ]; then in_targets=1; continue; fi
     if [ $in_targets -eq 1 ]; then targets+=("$a"); else cmake_args+=("$a"); fi
   done
+  # A compiler cache, when the machine has one, makes a second build of the same sources (a new
+  # clone, another build type) cheap; it changes nothing in the output.
+  if command -v ccache >/dev/null 2>&1; then
+    cmake_args+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  fi
   if [ ! -f "$dir/build.ninja" ]; then
     log "configuring $dir"
     cmake -S "$IFACE_ROOT" -B "$dir" -G Ninja "${cmake_args[@]}" >/dev/null
