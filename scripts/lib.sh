@@ -65,6 +65,8 @@ configure_and_build() {
   # clone, another build type) cheap; it changes nothing in the output.
   if command -v ccache >/dev/null 2>&1; then
     cmake_args+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    # Paths relative to the checkout, so that two clones in different folders share entries.
+    export CCACHE_BASEDIR="$IFACE_ROOT" CCACHE_NOHASHDIR=1
   fi
   if [ ! -f "$dir/build.ninja" ]; then
     log "configuring $dir"
