@@ -7,6 +7,22 @@ find_package(Threads REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)   # the package ships no version file: no version argument
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# Speech (docs/lipsync.md): PocketSphinx 5prealpha + sphinxbase (BSD), libsndfile (LGPL, shared
+# library only), libsamplerate (BSD).
+# Debian's pocketsphinx.pc names /usr/include/sphinxbase, which does not exist (the headers are in
+# /usr/include/<triplet>/sphinxbase): an imported target would be rejected, so build one from the
+# directories that exist.
+pkg_check_modules(POCKETSPHINX REQUIRED pocketsphinx)
+add_library(iface_pocketsphinx INTERFACE)
+foreach(_dir IN LISTS POCKETSPHINX_INCLUDE_DIRS)
+  if(EXISTS "${_dir}")
+    target_include_directories(iface_pocketsphinx SYSTEM INTERFACE "${_dir}")
+  endif()
+endforeach()
+target_link_directories(iface_pocketsphinx INTERFACE ${POCKETSPHINX_LIBRARY_DIRS})
+target_link_libraries(iface_pocketsphinx INTERFACE ${POCKETSPHINX_LIBRARIES})
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 
 if(IFACE_WITH_GLTF)
   find_package(Eigen3 CONFIG REQUIRED)   # Draco's scene headers include Eigen

@@ -8,6 +8,9 @@ IFACE_JOBS="${IFACE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # Debian 12 packages the build, the tests and the demo need. view3dscene brings tovrmlx3d, an
 # independent VRML reader the tests run on baked files as a separate program (nothing links it);
 # chromium is the web browser the tests play glTF files in (through npm's playwright-core).
+# Speech (docs/lipsync.md): PocketSphinx and its US English model recognize and align, libsndfile
+# and libsamplerate read audio; espeak-ng (GPL, run as a program, never linked) and sox make the
+# demo's line of dialogue and the speech tests' recordings.
 IFACE_APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   zlib1g-dev nlohmann-json3-dev libopenmesh-dev libtinygltf-dev libdraco-dev draco libeigen3-dev
@@ -15,6 +18,8 @@ IFACE_APT_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   view3dscene chromium
+  libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us pocketsphinx-testdata libsndfile1-dev libsamplerate0-dev
+  espeak-ng sox
 )
 
 log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }

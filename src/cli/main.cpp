@@ -29,6 +29,7 @@ const Verb kVerbs[] = {
     {"convert", iface::cli::runConvert, "a VRML97 scene as glTF 2.0 (.glb or .gltf)"},
 #endif
     {"bake", iface::cli::runBake, "bake a rig's animation: glTF morph targets, or VRML97 interpolators"},
+    {"lipsync", iface::cli::runLipsync, "speech to a lips action: a recording, a transcript, or cue files (Rhubarb)"},
     {"live", iface::cli::runLive, "drive the face from commands on stdin; one JSON line of weights per frame"},
     {"render", iface::cli::runRender, "draw a preview PNG of a VRML file or a posed rig"},
     {"sheet", iface::cli::runSheet, "a contact sheet PNG: the canonical face and every expression"},
