@@ -183,6 +183,7 @@ int runLipsync(int argc, char** argv) {
     if (!tr) return fail("");
     t = std::move(*tr);
     source = input + " (cues)";
+    co.pre_closure = 0;  // the cues' timing is the other tool's
   } else if (input.empty()) {
     t = speech::durationModel(words, wpm);
     source = text_path + " (duration model, " + formatDouble(wpm) + " words per minute)";

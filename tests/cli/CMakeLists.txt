@@ -8,3 +8,9 @@ iface_add_gtest(anim_cli_test
   SOURCES anim_cli_test.cpp
   DEPS iface_base LABELS cli)
 add_dependencies(anim_cli_test iface)
+
+# Lip sync on recordings made at test time by espeak-ng and sox (separate programs).
+iface_add_gtest(lipsync_test
+  SOURCES lipsync_test.cpp
+  DEPS iface_base nlohmann_json::nlohmann_json LABELS speech TIMEOUT 120)
+add_dependencies(lipsync_test iface)

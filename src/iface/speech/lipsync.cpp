@@ -33,8 +33,6 @@ constexpr Diphthong kDiphthongs[] = {
 // Shortest hold of a bilabial closure on top of one frame, so that rounding to the written
 // precision never takes the closure below a frame. Unit: seconds.
 constexpr double kClosureMargin = 0.002;
-// Shortest cross-fade into and out of a bilabial. Unit: seconds.
-constexpr double kMinBilabialFade = 0.01;
 // A neighbour never shrinks below this when a bilabial is lengthened. Unit: seconds.
 constexpr double kMinNeighbour = 0.02;
 // Precision of the times written into the action. Unit: seconds.
@@ -108,7 +106,7 @@ std::vector<MouthSegment> mouthSegments(const Transcription& t, const Coarticula
     mergeEqual(s);
   }
   // Bilabials close for at least a frame (rule 2): lengthen them, taking time from both sides.
-  double need = 1.0 / o.fps + kClosureMargin + 2 * kMinBilabialFade;
+  double need = 1.0 / o.fps + kClosureMargin;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s[i].position != Position::kMBP) continue;
     double missing = need - (s[i].end - s[i].start);
@@ -122,35 +120,39 @@ std::vector<MouthSegment> mouthSegments(const Transcription& t, const Coarticula
     if (i > 0) s[i - 1].end = s[i].start;
     if (i + 1 < s.size()) s[i + 1].start = s[i].end;
   }
+  // After a pause the lips are already closed for a bilabial (rule 2b): the closure reaches back
+  // into the rest by up to `pre_closure`, leaving the rest at least half its length.
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    if (s[i].position != Position::kMBP || s[i - 1].position != Position::kRest) continue;
+    double back = std::min(o.pre_closure, (s[i - 1].end - s[i - 1].start) / 2);
+    s[i].start -= back;
+    s[i - 1].end = s[i].start;
+  }
   if (!s.empty()) s.front().start = std::max(0.0, s.front().start);
   return s;
 }
 
 std::vector<MouthEntry> mouthEntries(const std::vector<MouthSegment>& s, const CoarticulationOptions& o) {
-  const double closure = 1.0 / o.fps + kClosureMargin;
   // The cross-fade at each boundary k (between s[k-1] and s[k]; boundary 0 is s[0].start and
-  // boundary n is s[n-1].end), centred on the boundary (rule 1): half inside each segment, at
-  // most half of either segment, and short enough to leave a bilabial its frame of closure.
+  // boundary n is s[n-1].end) is centred on the boundary (rule 1), at most as long as either
+  // segment (so half of it lies inside each), except next to a bilabial: there it lies wholly
+  // in the neighbour, so that the lips are closed over the whole bilabial (rule 2), and takes at
+  // most half the neighbour.
   const std::size_t n = s.size();
-  std::vector<double> fade(n + 1, o.cross_fade);
-  auto limit = [&](std::size_t seg, std::size_t k) {
-    double len = s[seg].end - s[seg].start;
-    if (s[seg].position == Position::kMBP) fade[k] = std::min(fade[k], std::max(kMinBilabialFade, len - closure));
-    else fade[k] = std::min(fade[k], len);
-  };
+  auto isMbp = [&](std::size_t i) { return i < n && s[i].position == Position::kMBP; };
+  std::vector<double> fade(n + 1, o.cross_fade), shift(n + 1, 0.0);
   for (std::size_t k = 0; k <= n; ++k) {
-    if (k > 0) limit(k - 1, k);
-    if (k < n) limit(k, k);
-  }
-  // A bilabial's two fades together leave the closure: each takes half of its fade inside.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (s[i].position != Position::kMBP) continue;
-    double len = s[i].end - s[i].start;
-    double inside = (fade[i] + fade[i + 1]) / 2;
-    if (len - inside < closure) {
-      double scale = std::max(0.0, len - closure) / std::max(1e-9, inside);
-      fade[i] *= scale;
-      fade[i + 1] *= scale;
+    bool entering = isMbp(k), leaving = k > 0 && isMbp(k - 1);
+    double left = k > 0 ? s[k - 1].end - s[k - 1].start : o.cross_fade;
+    double right = k < n ? s[k].end - s[k].start : o.cross_fade;
+    if (entering) {
+      fade[k] = std::min(fade[k], left / 2);
+      shift[k] = -fade[k] / 2;
+    } else if (leaving) {
+      fade[k] = std::min(fade[k], right / 2);
+      shift[k] = fade[k] / 2;
+    } else {
+      fade[k] = std::min({fade[k], left, right});
     }
   }
   std::vector<MouthEntry> out;
@@ -158,14 +160,15 @@ std::vector<MouthEntry> mouthEntries(const std::vector<MouthSegment>& s, const C
     if (s[i].position == Position::kRest) continue;
     MouthEntry e;
     e.position = s[i].position;
-    double in_begin = s[i].start - fade[i] / 2, in_end = s[i].start + fade[i] / 2;
-    double out_begin = s[i].end - fade[i + 1] / 2, out_end = s[i].end + fade[i + 1] / 2;
+    double in_begin = s[i].start + shift[i] - fade[i] / 2, in_end = s[i].start + shift[i] + fade[i] / 2;
+    double out_begin = s[i].end + shift[i + 1] - fade[i + 1] / 2, out_end = s[i].end + shift[i + 1] + fade[i + 1] / 2;
     // Anticipated rounding (rule 4): O and U begin to round while the consonants before them are
-    // spoken, up to `anticipation` earlier, never reaching back into the previous vowel.
+    // spoken, up to `anticipation` earlier, never reaching back into the previous vowel nor into
+    // a bilabial's closure.
     if (isRounded(e.position)) {
       double earliest = s[i].start - o.anticipation;
       for (std::size_t j = i; j-- > 0;) {
-        if (isVowelPosition(s[j].position)) {
+        if (isVowelPosition(s[j].position) || s[j].position == Position::kMBP) {
           earliest = std::max(earliest, s[j].end);
           break;
         }

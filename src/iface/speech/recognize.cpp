@@ -11,12 +11,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <thread>
 
+#include "iface/base/text.h"
 #include "iface/speech/speech.h"
 
 // sphinxbase's fsg_model.h, included after pocketsphinx.h (which brings the sphinxbase types).
@@ -160,9 +162,10 @@ void tidy(Transcription& t) {
 // sample units (about -50 dBFS).
 constexpr double kSpeechRms = 100.0;
 
-double voicedFraction(const Audio& a) {
+double voicedFraction(const Audio& a, std::size_t begin = 0, std::size_t end = SIZE_MAX) {
+  end = std::min(end, a.samples.size());
   std::size_t frame = kRecognizerRate / 100, loud = 0, frames = 0;
-  for (std::size_t i = 0; i + frame <= a.samples.size(); i += frame, ++frames) {
+  for (std::size_t i = begin; i + frame <= end; i += frame, ++frames) {
     double e = 0;
     for (std::size_t j = i; j < i + frame; ++j) e += double(a.samples[j]) * a.samples[j];
     if (std::sqrt(e / frame) > kSpeechRms) ++loud;
@@ -203,6 +206,7 @@ Result<Transcription> recognizePhonemes(const Audio& audio, const RecognizerOpti
   const std::size_t search = static_cast<std::size_t>(kCutSearch * kRecognizerRate);
   const std::size_t frame = kRecognizerRate / 100;
   std::size_t begin = 0;
+  double unrecognized = 0;  // seconds of sound in blocks the search found no path through
   while (begin < n) {
     std::size_t end = n;
     if (n - begin > block + search) {
@@ -216,12 +220,16 @@ Result<Transcription> recognizePhonemes(const Audio& audio, const RecognizerOpti
       }
       end = best;
     }
-    if (!decode(ps->get(), audio.samples, begin, end, t.phones))
-      sink.warning({}, "no phonemes recognized between " + std::to_string(begin / double(kRecognizerRate)) + " s and " +
-                           std::to_string(end / double(kRecognizerRate)) + " s");
+    if (!decode(ps->get(), audio.samples, begin, end, t.phones)) {
+      // A block without a path: silence (tidy() fills it) unless it holds sound.
+      if (voicedFraction(audio, begin, end) >= 0.005) unrecognized += double(end - begin) / kRecognizerRate;
+    }
     begin = end;
     if (o.progress) o.progress(begin / double(kRecognizerRate), audio.seconds);
   }
+  if (unrecognized > 0)
+    sink.warning({}, "no phonemes recognized in " + formatDouble(std::round(unrecognized * 10) / 10) +
+                         " s of sound: the mouth stays at rest there");
   tidy(t);
   return t;
 }

@@ -191,6 +191,11 @@ struct CoarticulationOptions {
   double min_segment = 0.05;         // shorter segments merge into a neighbour. Unit: seconds.
   double cross_fade = 0.07;          // the longest cross-fade between neighbours. Unit: seconds.
   double anticipation = 0.12;        // lip rounding starts this early before O/U. Unit: seconds.
+  // How far a bilabial's closure reaches back into a pause before it: speakers close the lips
+  // before phonation begins, and the recognizer's silence model takes in the quiet start of a
+  // nasal murmur (measured on espeak-ng speech: word-initial /m/ aligned 40 to 115 ms late).
+  // 0 for cue files, whose timing is the other tool's. Unit: seconds.
+  double pre_closure = 0.1;
 };
 
 // Phonemes to positions: diphthongs split, equal neighbours merged, very short segments merged
