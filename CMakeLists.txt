@@ -16,6 +16,7 @@ option(IFACE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(IFACE_TESTS "Build the tests" ON)
 option(IFACE_BENCH "Build the benchmarks" ON)
 # The sanitizer build only needs the parser and rig; the heavy glTF code can be left out of it.
+option(IFACE_WASM "Build the animator in WebAssembly for iface studio (needs em++, Debian emscripten)" ON)
 option(IFACE_WITH_GLTF "Build the glTF exporter (tinygltf, Draco, meshoptimizer)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -1,0 +1,14 @@
+// The WebAssembly module has no file system: the page hands every text to the animator itself.
+// parsers/anim/load.cpp (compiled unchanged into the module) reads files through readFile, which
+// here reports that plainly, so an `include` in a script typed into the page is an error at its
+// line instead of a missing symbol. (src/iface/base/file_io.cpp is not part of the module: it
+// needs zlib, which the browser never uses.)
+#include "iface/base/file_io.h"
+
+namespace iface {
+
+Result<std::string> readFile(const std::string& path, std::size_t /*max_bytes*/) {
+  return Result<std::string>::failure("no files in the browser: cannot read '" + path + "'");
+}
+
+}  // namespace iface

@@ -1,0 +1,10 @@
+# The WebAssembly animator (src/wasm) against the native one, in Node (from the setup).
+find_program(IFACE_NODE node)
+if(NOT IFACE_NODE)
+  message(WARNING "node not found: the studio tests are not registered")
+  return()
+endif()
+set(_args --iface $<TARGET_FILE:iface> --web ${CMAKE_BINARY_DIR}/web --head ${CMAKE_BINARY_DIR}/samples/head
+          --source ${CMAKE_SOURCE_DIR})
+add_test(NAME studio.wasm_weights COMMAND ${IFACE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/wasm_weights.mjs ${_args})
+set_tests_properties(studio.wasm_weights PROPERTIES LABELS studio TIMEOUT 120)
