@@ -11,6 +11,8 @@ IFACE_JOBS="${IFACE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # Speech (docs/lipsync.md): PocketSphinx and its US English model recognize and align, libsndfile
 # and libsamplerate read audio; espeak-ng (GPL, run as a program, never linked) and sox make the
 # demo's line of dialogue and the speech tests' recordings.
+# emscripten (with binaryen and node-acorn, which its Debian packaging runs) compiles the animator
+# to WebAssembly.
 IFACE_APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git ccache
   zlib1g-dev nlohmann-json3-dev libopenmesh-dev libtinygltf-dev libdraco-dev draco libeigen3-dev
@@ -20,6 +22,7 @@ IFACE_APT_PACKAGES=(
   view3dscene chromium
   libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us pocketsphinx-testdata libsndfile1-dev libsamplerate0-dev
   espeak-ng sox
+  emscripten binaryen node-acorn
 )
 
 log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
