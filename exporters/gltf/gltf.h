@@ -8,6 +8,7 @@
 #include <string>
 
 #include "iface/anim/timeline.h"
+#include "iface/bake/baked.h"
 #include "iface/base/diagnostics.h"
 #include "iface/rig/rig.h"
 #include "iface/scene/node.h"
@@ -18,13 +19,9 @@ struct GltfOptions {
   bool binary = true;   // .glb; false: .gltf with the buffer and images embedded as data URIs
   bool draco = false;   // KHR_draco_mesh_compression on base attributes and indices
   bool meshopt = false; // EXT_meshopt_compression + KHR_mesh_quantization (also morph deltas, animation)
-  // Keyframe reduction: a key is dropped when the linear curve without it stays within this of
-  // every sampled frame. Units: weight (morph weights); radians (rotations); fraction of the
-  // face's bounding-box diagonal (translations); ratio (scales).
-  double weight_tolerance = 0.001;
-  double rotation_tolerance = 0.0005;
-  double translation_tolerance = 1e-5;
-  double scale_tolerance = 1e-5;
+  // For rigToGltf from a timeline: the tolerances of the bake stage's keyframe reduction
+  // (weights, rotations, translations as a fraction of the face's size, scales; iface/bake/baked.h).
+  BakeTolerance tolerance;
   int segments = 32;  // tessellation of Sphere, Cylinder and Cone: segments around
   // Write every morph target densely (no sparse accessors, zeros stored): what other exporters
   // write; for comparisons (bench/bake_bench).
@@ -48,6 +45,10 @@ bool sceneToGltf(const Scene& scene, const GltfOptions& opts, std::string& out, 
 // The rig's canonical face with one morph target per expression (in rig order, names in
 // mesh.extras.targetNames), animated by the timeline (nullptr: no animation).
 bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* timeline, const GltfOptions& opts, std::string& out,
+               GltfReport* report, DiagnosticSink& sink);
+
+// The same from the bake stage's result (made from this rig; nullptr: no animation).
+bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOptions& opts, std::string& out,
                GltfReport* report, DiagnosticSink& sink);
 
 }  // namespace iface

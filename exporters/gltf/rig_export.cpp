@@ -115,6 +115,16 @@ using namespace gltf_detail;
 
 bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOptions& opts, std::string& out,
                GltfReport* report, DiagnosticSink& sink) {
+  std::unique_ptr<BakedAnimation> baked;
+  if (tl && tl->frames > 0 && tl->names.size() == rig.expressions().size()) {
+    baked = BakedAnimation::make(rig, *tl, opts.tolerance, BakeContent{}, sink);
+    if (!baked) return false;
+  }
+  return rigToGltf(rig, baked.get(), opts, out, report, sink);
+}
+
+bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOptions& opts, std::string& out,
+               GltfReport* report, DiagnosticSink& sink) {
   Builder b(opts, sink, report);
   b.keep_corner_map = true;
   const Scene& canon = rig.canonicalScene();
@@ -187,95 +197,63 @@ bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOpt
     morph_nodes.insert(morph_nodes.end(), rec.nodes.begin(), rec.nodes.end());
   }
 
-  if (tl && tl->frames > 0 && tl->names.size() == ne) {
+  if (baked) {
     tinygltf::Animation anim;
     anim.name = "InterFace";
-    const std::size_t frames = tl->frames;
-    if (report) report->frames = frames;
-    std::vector<float> all_times(frames);
-    for (std::size_t f = 0; f < frames; ++f) all_times[f] = static_cast<float>(tl->time(f));
-    auto keep = [&](const std::vector<std::size_t>& idx, std::vector<float>& times) {
-      times.clear();
-      for (std::size_t i : idx) times.push_back(all_times[i]);
+    if (report) report->frames = baked->frames;
+    // The input accessor of each set of keys.
+    auto times = [&](const std::vector<std::size_t>& frames) {
+      std::vector<float> t;
+      for (std::size_t f : frames) t.push_back(baked->times[f]);
+      return timesAccessor(b, t);
+    };
+    auto output = [&](const std::vector<float>& values, std::size_t count, int type) {
+      int view = b.addView(values.data(), values.size() * 4);
+      return b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, count, type);
     };
     // The weights channel: one output shared by every node whose mesh has the targets.
     if (!morph_nodes.empty()) {
-      std::vector<std::size_t> kept = reduceLinear(tl->weights, frames, ne, opts.weight_tolerance);
-      std::vector<float> times, values;
-      keep(kept, times);
-      for (std::size_t i : kept) values.insert(values.end(), tl->weights.begin() + static_cast<std::ptrdiff_t>(i * ne),
-                                               tl->weights.begin() + static_cast<std::ptrdiff_t>((i + 1) * ne));
-      int input = timesAccessor(b, times);
-      int view = b.addView(values.data(), values.size() * 4);
-      int output = b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, values.size(), TINYGLTF_TYPE_SCALAR);
-      for (int node : morph_nodes) addLinearChannel(anim, input, output, node, "weights");
+      const BakedTrack& w = baked->weights;
+      int input = times(w.keys);
+      int out_acc = output(w.keyValues(), w.keys.size() * w.comps, TINYGLTF_TYPE_SCALAR);
+      for (int node : morph_nodes) addLinearChannel(anim, input, out_acc, node, "weights");
       if (report) {
-        report->keys_before = frames;
-        report->keys_after = kept.size();
+        report->keys_before = baked->frames;
+        report->keys_after = w.keys.size();
       }
     }
-    // Rigid changes: the posed transforms, frame by frame, on the glTF nodes of each Transform.
-    std::vector<bool> animated(rig.transforms().size(), false);
-    for (const Expression& ex : rig.expressions())
-      for (const RigidDelta& r : ex.rigid) animated[r.transform] = true;
-    // The unit of the translation tolerance: the face's size (its largest mesh diagonal).
-    double face_size = 0;
-    for (const RigMesh& m : rig.meshes())
-      if (!m.is_normal) face_size = std::max<double>(face_size, m.diagonal);
-    if (face_size <= 0) face_size = 1;
-    PosedRig posed;
-    std::vector<std::vector<float>> tr(rig.transforms().size()), rot(rig.transforms().size()), sc(rig.transforms().size());
-    for (std::size_t f = 0; f < frames; ++f) {
-      rig.pose(tl->frame(f), posed);
-      for (std::size_t t = 0; t < rig.transforms().size(); ++t) {
-        if (!animated[t]) continue;
-        const RigTransform& p = posed.transforms[t];
-        auto node = keys.by_key.find(p.key);
-        if (node == keys.by_key.end()) continue;
-        auto rec = b.transforms.find(node->second);
-        if (rec == b.transforms.end()) continue;
+    // Rigid changes on the glTF nodes of each Transform (docs/gltf.md): without a split, the
+    // outer node's translation has the centre folded in; with one, the outer node carries
+    // T + C and R x scaleOrientation, the middle one the scale.
+    for (const BakedRigid& r : baked->rigid) {
+      auto node = keys.by_key.find(rig.transforms()[r.transform].key);
+      if (node == keys.by_key.end()) continue;
+      auto rec = b.transforms.find(node->second);
+      if (rec == b.transforms.end()) continue;
+      const TransformRecord& tr = rec->second;
+      std::vector<float> translation, rotation;
+      for (std::size_t f : r.rotation.keys) {
+        const float* q4 = r.rotation.values.data() + 4 * f;
+        Quat R{q4[3], q4[0], q4[1], q4[2]};
         Vec3 T;
-        Quat R;
-        if (!rec->second.split) {
-          T = p.translation + p.center - p.rotation.rotate(mul(p.scale, p.center));
-          R = p.rotation;
+        if (!tr.split) {
+          const float* t3 = r.pivot_translation.values.data() + 3 * f;
+          T = {t3[0], t3[1], t3[2]};
         } else {
-          T = p.translation + p.center;
-          R = p.rotation * p.scale_orientation;
+          const float* t3 = r.translation.values.data() + 3 * f;
+          T = Vec3{t3[0], t3[1], t3[2]} + r.center;
+          // Right-multiplying by a constant rotation keeps the hemisphere continuity and the
+          // spherical interpolation between keys.
+          R = (R * r.scale_orientation).normalized();
         }
-        R = R.normalized();
-        if (!rot[t].empty()) {
-          // Keep consecutive quaternions in the same hemisphere so interpolation takes the short way.
-          std::size_t k = rot[t].size() - 4;
-          double d = rot[t][k] * R.x + rot[t][k + 1] * R.y + rot[t][k + 2] * R.z + rot[t][k + 3] * R.w;
-          if (d < 0) R = {-R.w, -R.x, -R.y, -R.z};
-        }
-        tr[t].insert(tr[t].end(), {T.x, T.y, T.z});
-        rot[t].insert(rot[t].end(), {static_cast<float>(R.x), static_cast<float>(R.y), static_cast<float>(R.z),
-                                     static_cast<float>(R.w)});
-        sc[t].insert(sc[t].end(), {p.scale.x, p.scale.y, p.scale.z});
+        translation.insert(translation.end(), {T.x, T.y, T.z});
+        rotation.insert(rotation.end(), {static_cast<float>(R.x), static_cast<float>(R.y), static_cast<float>(R.z), static_cast<float>(R.w)});
       }
-    }
-    for (std::size_t t = 0; t < rig.transforms().size(); ++t) {
-      if (!animated[t] || tr[t].empty()) continue;
-      auto rec = b.transforms.find(keys.by_key.at(rig.transforms()[t].key));
-      const TransformRecord& r = rec->second;
-      auto emit = [&](const std::vector<float>& v, std::size_t comps, const std::vector<std::size_t>& kept, int node,
-                      const char* path) {
-        std::vector<float> times, values;
-        keep(kept, times);
-        for (std::size_t i : kept)
-          values.insert(values.end(), v.begin() + static_cast<std::ptrdiff_t>(i * comps),
-                        v.begin() + static_cast<std::ptrdiff_t>((i + 1) * comps));
-        int input = timesAccessor(b, times);
-        int view = b.addView(values.data(), values.size() * 4);
-        int output = b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, kept.size(),
-                                   comps == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3);
-        addLinearChannel(anim, input, output, node, path);
-      };
-      emit(tr[t], 3, reduceLinear(tr[t], frames, 3, opts.translation_tolerance * face_size), r.outer, "translation");
-      emit(rot[t], 4, reduceRotations(rot[t], frames, opts.rotation_tolerance), r.outer, "rotation");
-      emit(sc[t], 3, reduceLinear(sc[t], frames, 3, opts.scale_tolerance), r.split ? r.middle : r.outer, "scale");
+      const std::size_t n = r.rotation.keys.size();
+      int input = times(r.rotation.keys);
+      addLinearChannel(anim, input, output(translation, n, TINYGLTF_TYPE_VEC3), tr.outer, "translation");
+      addLinearChannel(anim, input, output(rotation, n, TINYGLTF_TYPE_VEC4), tr.outer, "rotation");
+      addLinearChannel(anim, input, output(r.scale.keyValues(), n, TINYGLTF_TYPE_VEC3), tr.split ? tr.middle : tr.outer, "scale");
     }
     if (!anim.channels.empty()) {
       if (report) {

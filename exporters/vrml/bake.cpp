@@ -5,7 +5,6 @@
 #include <map>
 #include <set>
 
-#include "iface/bake/reduce.h"
 #include "iface/base/text.h"
 #include "iface/rig/keys.h"
 #include "iface/rig/normals.h"
@@ -16,34 +15,28 @@ namespace {
 
 class VrmlBaker {
  public:
-  VrmlBaker(const FaceRig& rig, const anim::WeightTimeline& tl, const VrmlBakeOptions& o, VrmlBakeReport* r,
-            DiagnosticSink& s)
-      : rig_(rig), tl_(tl), o_(o), report_(r), sink_(s) {}
+  VrmlBaker(const FaceRig& rig, const BakedAnimation& b, const VrmlBakeOptions& o, VrmlBakeReport* r, DiagnosticSink& s)
+      : rig_(rig), baked_(b), o_(o), report_(r), sink_(s) {}
 
   std::unique_ptr<Scene> run() {
     const std::size_t ne = rig_.expressions().size();
-    if (tl_.names.size() != ne || tl_.frames == 0) {
-      sink_.error({}, "bake: the timeline does not match the rig's expressions");
+    if (baked_.weights.comps != ne || (!o_.compact && baked_.morphs.size() && baked_.morphs[0].points.keys.empty())) {
+      sink_.error({}, "bake: the baked animation was not made from this rig for this form");
       return nullptr;
     }
     scene_ = rig_.poseScene(std::vector<float>(ne, 0.0f));  // a copy of the canonical face
     keys_ = computeNodeKeys(*scene_);
     for (const auto& [k, n] : keys_.ordered)
       if (!n->def_name.empty()) names_.insert(n->def_name);
-    frames_ = tl_.frames;
-    duration_ = frames_ > 1 ? static_cast<double>(frames_ - 1) / tl_.fps : 1.0 / tl_.fps;
+    frames_ = baked_.frames;
     fractions_.resize(frames_);
     for (std::size_t f = 0; f < frames_; ++f) fractions_[f] = frames_ > 1 ? static_cast<float>(f) / static_cast<float>(frames_ - 1) : 0;
-    double diag = 0;
-    for (const RigMesh& m : rig_.meshes())
-      if (!m.is_normal) diag = std::max<double>(diag, m.diagonal);
-    tol_ = o_.tolerance > 0 ? o_.tolerance : 1e-4 * (diag > 0 ? diag : 1);
     if (report_) {
       report_->frames = frames_;
-      report_->tolerance = tol_;
+      report_->tolerance = baked_.positionTolerance();
     }
     clock_ = node("TimeSensor", "IFACE_Clock");
-    clock_->set("cycleInterval", FieldValue::ofDoubles(FieldType::SFTime, {duration_}));
+    clock_->set("cycleInterval", FieldValue::ofDoubles(FieldType::SFTime, {baked_.duration}));
     clock_->set("loop", FieldValue::ofBool(o_.loop));
     addRoot(clock_);
     if (!o_.loop) addTouchStart();
@@ -117,6 +110,10 @@ class VrmlBaker {
     route(touch, "touchTime", clock_, "set_startTime");
   }
 
+  Node* interpolator(const char* type, const std::string& name, const BakedTrack& track) {
+    return interpolator(type, name, track.keys, track.keyValues());
+  }
+
   Node* interpolator(const char* type, const std::string& name, const std::vector<std::size_t>& kept,
                      const std::vector<float>& values) {
     Node* n = node(type, name);
@@ -137,56 +134,14 @@ class VrmlBaker {
     return n;
   }
 
-  // Points of mesh m at every frame, for the indices in `idx` (3 floats each): the rig's rule
-  // (canonical + sum of weight x offset), evaluated only where something moves.
-  std::vector<float> trackOf(std::uint32_t m, const std::vector<std::uint32_t>& idx) {
-    const std::size_t ne = rig_.expressions().size();
-    std::vector<std::int32_t> slot(rig_.meshes()[m].points.size(), -1);
-    for (std::size_t k = 0; k < idx.size(); ++k) slot[idx[k]] = static_cast<std::int32_t>(k);
-    std::vector<float> out(frames_ * idx.size() * 3);
-    for (std::size_t f = 0; f < frames_; ++f) {
-      float* row = out.data() + f * idx.size() * 3;
-      for (std::size_t k = 0; k < idx.size(); ++k) {
-        const Vec3& b = rig_.meshes()[m].points[idx[k]];
-        row[3 * k] = b.x;
-        row[3 * k + 1] = b.y;
-        row[3 * k + 2] = b.z;
-      }
-      auto w = tl_.frame(f);
-      for (std::size_t e = 0; e < ne; ++e) {
-        if (w[e] == 0) continue;
-        for (const MeshDelta& md : rig_.expressions()[e].meshes) {
-          if (md.mesh != m) continue;
-          for (std::size_t i = 0; i < md.indices.size(); ++i) {
-            std::int32_t k = slot[md.indices[i]];
-            row[3 * k] += w[e] * md.offsets[i].x;
-            row[3 * k + 1] += w[e] * md.offsets[i].y;
-            row[3 * k + 2] += w[e] * md.offsets[i].z;
-          }
-        }
-      }
-    }
-    return out;
-  }
-
-  std::vector<std::uint32_t> movedIndices(std::uint32_t m) {
-    std::set<std::uint32_t> u;
-    for (const Expression& e : rig_.expressions())
-      for (const MeshDelta& md : e.meshes)
-        if (md.mesh == m) u.insert(md.indices.begin(), md.indices.end());
-    return {u.begin(), u.end()};
-  }
-
   // One CoordinateInterpolator (and NormalInterpolator for explicit normals) per moving mesh.
   void meshes() {
-    for (std::uint32_t m = 0; m < rig_.meshes().size(); ++m) {
-      const RigMesh& mesh = rig_.meshes()[m];
-      if (mesh.is_normal) continue;
-      std::vector<std::uint32_t> idx = movedIndices(m);
-      if (idx.empty()) continue;
+    for (const BakedMorph& morph : baked_.morphs) {
+      const RigMesh& mesh = rig_.meshes()[morph.mesh];
+      const std::vector<std::uint32_t>& idx = morph.moved;
       Node* coord = keys_.by_key.at(mesh.key);
-      std::vector<float> track = trackOf(m, idx);
-      std::vector<std::size_t> kept = reduceLinear(track, frames_, idx.size() * 3, tol_);
+      const std::vector<float>& track = morph.points.values;
+      const std::vector<std::size_t>& kept = morph.points.keys;
       // Key values are the whole point arrays (clause 6.14), the unmoved points included.
       std::vector<float> values;
       values.reserve(kept.size() * mesh.points.size() * 3);
@@ -273,24 +228,15 @@ class VrmlBaker {
 
     // The weights, one reduced curve per expression.
     std::vector<Node*> weight_interp(ne, nullptr);
-    for (std::size_t e = 0; e < ne; ++e) {
-      std::vector<float> w(frames_);
-      bool moves = false;
-      for (std::size_t f = 0; f < frames_; ++f) {
-        w[f] = tl_.frame(f)[e];
-        moves = moves || w[f] != 0;
-      }
+    for (const BakedWeight& w : baked_.expression_weights) {
       bool drives_points = false;
-      for (const MeshDelta& md : rig_.expressions()[e].meshes) drives_points = drives_points || !rig_.meshes()[md.mesh].is_normal;
-      if (!moves || !drives_points) continue;
-      std::vector<std::size_t> kept = reduceLinear(w, frames_, 1, o_.weight_tolerance);
-      std::vector<float> values;
-      for (std::size_t f : kept) values.push_back(w[f]);
-      weight_interp[e] = interpolator("ScalarInterpolator", "IFACE_w_" + nameFor(rig_.expressionNames()[e]), kept, values);
+      for (const MeshDelta& md : rig_.expressions()[w.expression].meshes) drives_points = drives_points || !rig_.meshes()[md.mesh].is_normal;
+      if (!drives_points) continue;
+      weight_interp[w.expression] = interpolator("ScalarInterpolator", "IFACE_w_" + nameFor(rig_.expressionNames()[w.expression]), w.track);
     }
-    for (std::uint32_t m = 0; m < rig_.meshes().size(); ++m) {
+    for (const BakedMorph& morph : baked_.morphs) {
+      const std::uint32_t m = morph.mesh;
       const RigMesh& mesh = rig_.meshes()[m];
-      if (mesh.is_normal || movedIndices(m).empty()) continue;
       Node* blend = scene_->newNode(&proto->type);
       blend->def_name = uniqueName("IFACE_" + nameFor(mesh.key) + "_blend");
       std::vector<float> base;
@@ -317,79 +263,36 @@ class VrmlBaker {
     }
   }
 
-  // Orientation/Position interpolators for the Transforms that expressions move.
+  // Orientation/Position interpolators for the Transforms that expressions move (the tracks
+  // that vary; all on the transform's one set of keys).
   void rigid() {
-    const std::size_t nt = rig_.transforms().size();
-    std::vector<bool> animated(nt, false);
-    bool any = false;
-    for (const Expression& e : rig_.expressions())
-      for (const RigidDelta& r : e.rigid) animated[r.transform] = any = true;
-    if (!any) return;
-    std::vector<std::vector<float>> tr(nt), rot(nt), sc(nt);
-    PosedRig posed;
-    for (std::size_t f = 0; f < frames_; ++f) {
-      rig_.pose(tl_.frame(f), posed);
-      for (std::size_t t = 0; t < nt; ++t) {
-        if (!animated[t]) continue;
-        const RigTransform& p = posed.transforms[t];
-        Quat q = p.rotation.normalized();
-        if (!rot[t].empty()) {
-          std::size_t k = rot[t].size() - 4;
-          if (rot[t][k] * q.x + rot[t][k + 1] * q.y + rot[t][k + 2] * q.z + rot[t][k + 3] * q.w < 0) q = {-q.w, -q.x, -q.y, -q.z};
-        }
-        tr[t].insert(tr[t].end(), {p.translation.x, p.translation.y, p.translation.z});
-        rot[t].insert(rot[t].end(), {static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z), static_cast<float>(q.w)});
-        sc[t].insert(sc[t].end(), {p.scale.x, p.scale.y, p.scale.z});
-      }
-    }
-    for (std::size_t t = 0; t < nt; ++t) {
-      if (!animated[t]) continue;
-      Node* target = keys_.by_key.at(rig_.transforms()[t].key);
-      std::string base = "IFACE_" + nameFor(rig_.transforms()[t].key);
-      auto varies = [&](const std::vector<float>& v, std::size_t comps) {
-        for (std::size_t i = comps; i < v.size(); ++i)
-          if (v[i] != v[i % comps]) return true;
-        return false;
-      };
-      if (varies(rot[t], 4)) {
-        std::vector<std::size_t> kept = reduceRotations(rot[t], frames_, o_.rotation_tolerance);
+    for (const BakedRigid& r : baked_.rigid) {
+      Node* target = keys_.by_key.at(rig_.transforms()[r.transform].key);
+      std::string base = "IFACE_" + nameFor(rig_.transforms()[r.transform].key);
+      if (r.rotation.varies()) {
         std::vector<float> values;
-        for (std::size_t f : kept) {
-          Quat q{rot[t][4 * f + 3], rot[t][4 * f], rot[t][4 * f + 1], rot[t][4 * f + 2]};
+        for (std::size_t f : r.rotation.keys) {
+          const float* q4 = r.rotation.values.data() + 4 * f;
+          Quat q{q4[3], q4[0], q4[1], q4[2]};
           double ax, ay, az, angle;
           q.toAxisAngle(ax, ay, az, angle);
           values.insert(values.end(), {static_cast<float>(ax), static_cast<float>(ay), static_cast<float>(az), static_cast<float>(angle)});
         }
-        route(interpolator("OrientationInterpolator", base + "_rotation", kept, values), "value_changed", target, "set_rotation");
+        route(interpolator("OrientationInterpolator", base + "_rotation", r.rotation.keys, values), "value_changed", target,
+              "set_rotation");
       }
-      if (varies(tr[t], 3)) {
-        std::vector<std::size_t> kept = reduceLinear(tr[t], frames_, 3, tol_);
-        std::vector<float> values;
-        for (std::size_t f : kept) values.insert(values.end(), tr[t].begin() + static_cast<std::ptrdiff_t>(3 * f), tr[t].begin() + static_cast<std::ptrdiff_t>(3 * f + 3));
-        route(interpolator("PositionInterpolator", base + "_translation", kept, values), "value_changed", target,
+      if (r.translation.varies())
+        route(interpolator("PositionInterpolator", base + "_translation", r.translation), "value_changed", target,
               "set_translation");
-      }
-      if (varies(sc[t], 3)) {
-        std::vector<std::size_t> kept = reduceLinear(sc[t], frames_, 3, 1e-5);
-        std::vector<float> values;
-        for (std::size_t f : kept) values.insert(values.end(), sc[t].begin() + static_cast<std::ptrdiff_t>(3 * f), sc[t].begin() + static_cast<std::ptrdiff_t>(3 * f + 3));
-        route(interpolator("PositionInterpolator", base + "_scale", kept, values), "value_changed", target, "set_scale");
-      }
+      if (r.scale.varies())
+        route(interpolator("PositionInterpolator", base + "_scale", r.scale), "value_changed", target, "set_scale");
     }
   }
 
   // Other numeric fields (a Material colour): Color / Scalar / Position interpolators.
   void fields() {
-    const std::size_t nf = rig_.fields().size();
-    if (!nf) return;
-    std::vector<std::vector<float>> track(nf);
-    PosedRig posed;
-    for (std::size_t f = 0; f < frames_; ++f) {
-      rig_.pose(tl_.frame(f), posed);
-      for (std::size_t i = 0; i < nf; ++i) track[i].insert(track[i].end(), posed.fields[i].begin(), posed.fields[i].end());
-    }
-    for (std::size_t i = 0; i < nf; ++i) {
-      const RigField& rf = rig_.fields()[i];
+    for (const BakedField& bf : baked_.fields) {
+      const RigField& rf = rig_.fields()[bf.field];
       const char* type = rf.type == FieldType::SFColor ? "ColorInterpolator"
                          : rf.type == FieldType::SFFloat ? "ScalarInterpolator"
                          : rf.type == FieldType::SFVec3f ? "PositionInterpolator"
@@ -400,19 +303,13 @@ class VrmlBaker {
                                        "' changes, but VRML97 has no interpolator for it: not baked");
         continue;
       }
-      std::size_t comps = rf.base.size();
-      std::vector<std::size_t> kept = reduceLinear(track[i], frames_, comps, rf.type == FieldType::SFColor ? 1.0 / 512 : tol_);
-      std::vector<float> values;
-      for (std::size_t f : kept)
-        values.insert(values.end(), track[i].begin() + static_cast<std::ptrdiff_t>(comps * f),
-                      track[i].begin() + static_cast<std::ptrdiff_t>(comps * (f + 1)));
-      route(interpolator(type, "IFACE_" + nameFor(rf.node_key) + "_" + rf.field, kept, values), "value_changed", target,
+      route(interpolator(type, "IFACE_" + nameFor(rf.node_key) + "_" + rf.field, bf.track), "value_changed", target,
             "set_" + rf.field);
     }
   }
 
   const FaceRig& rig_;
-  const anim::WeightTimeline& tl_;
+  const BakedAnimation& baked_;
   const VrmlBakeOptions& o_;
   VrmlBakeReport* report_;
   DiagnosticSink& sink_;
@@ -420,7 +317,6 @@ class VrmlBaker {
   NodeKeys keys_;
   std::set<std::string> names_;
   std::size_t frames_ = 0;
-  double duration_ = 0, tol_ = 0;
   std::vector<float> fractions_;
   Node* clock_ = nullptr;
   std::map<const Node*, std::vector<float>> normal_tracks_;
@@ -428,10 +324,23 @@ class VrmlBaker {
 
 }  // namespace
 
+BakeContent vrmlBakeContent(const VrmlBakeOptions& opts) {
+  BakeContent c;
+  c.points = !opts.compact;
+  return c;
+}
+
+std::unique_ptr<Scene> bakeToVrml(const FaceRig& rig, const BakedAnimation& baked, const VrmlBakeOptions& opts,
+                                  VrmlBakeReport* report, DiagnosticSink& sink) {
+  VrmlBaker b(rig, baked, opts, report, sink);
+  return b.run();
+}
+
 std::unique_ptr<Scene> bakeToVrml(const FaceRig& rig, const anim::WeightTimeline& timeline, const VrmlBakeOptions& opts,
                                   VrmlBakeReport* report, DiagnosticSink& sink) {
-  VrmlBaker b(rig, timeline, opts, report, sink);
-  return b.run();
+  auto baked = BakedAnimation::make(rig, timeline, opts.tolerance, vrmlBakeContent(opts), sink);
+  if (!baked) return nullptr;
+  return bakeToVrml(rig, *baked, opts, report, sink);
 }
 
 }  // namespace iface

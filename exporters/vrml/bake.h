@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "iface/anim/timeline.h"
+#include "iface/bake/baked.h"
 #include "iface/base/diagnostics.h"
 #include "iface/rig/rig.h"
 #include "iface/scene/node.h"
@@ -17,28 +18,31 @@ struct VrmlBakeOptions {
   // each time the face is clicked (a TouchSensor starts the TimeSensor): a TimeSensor that is not
   // looping cannot start at load time in plain VRML97.
   bool loop = false;
-  // Keyframe reduction for point, position and scale tracks: a key is dropped when every value
-  // stays within this of the sampled one. Unit: scene units; 0 means 1e-4 of the face's
-  // bounding-box diagonal.
-  double tolerance = 0;
-  // Rotation tracks. Unit: radians.
-  double rotation_tolerance = 0.0005;
   // The compact form: the rig's sparse offsets in a PROTO whose Script blends them from per-
   // expression ScalarInterpolator weights (needs an ECMAScript browser; much smaller files).
   bool compact = false;
-  // For the compact form: weights keyframe tolerance. Unit: weight.
-  double weight_tolerance = 0.001;
+  // For bakeToVrml from a timeline: the tolerances of the bake stage (points and translations
+  // within tolerance.position of the face's size, rotations, scales, colours; the compact form's
+  // weight curves within tolerance.weight).
+  BakeTolerance tolerance;
 };
+
+// What the VRML bake needs from the bake stage: the plain form needs the moved points.
+BakeContent vrmlBakeContent(const VrmlBakeOptions& opts);
 
 struct VrmlBakeReport {
   std::size_t frames = 0;
   std::size_t interpolators = 0;
   std::size_t keys = 0;  // keys written over all interpolators
-  double tolerance = 0;  // the point tolerance used (scene units)
+  double tolerance = 0;  // the point tolerance used. Unit: scene units.
 };
 
-// The canonical face plus the TimeSensor, interpolators and ROUTEs that play the timeline.
-// Returns nullptr after an error.
+// The canonical face plus the TimeSensor, interpolators and ROUTEs that play the baked animation
+// (made from this rig with at least vrmlBakeContent(opts)). Returns nullptr after an error.
+std::unique_ptr<Scene> bakeToVrml(const FaceRig& rig, const BakedAnimation& baked, const VrmlBakeOptions& opts,
+                                  VrmlBakeReport* report, DiagnosticSink& sink);
+
+// The same from a timeline: the bake stage with opts.tolerance, then the above.
 std::unique_ptr<Scene> bakeToVrml(const FaceRig& rig, const anim::WeightTimeline& timeline, const VrmlBakeOptions& opts,
                                   VrmlBakeReport* report, DiagnosticSink& sink);
 

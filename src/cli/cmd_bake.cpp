@@ -30,8 +30,11 @@ int runBake(int argc, char** argv) {
   opts.push_back({"--output", "-o", true, false, "OUT", "the .wrl to write"});
   opts.push_back({"--quiet", "-q", false, false, "", "do not print warnings"});
 #endif
-  opts.push_back({"--tolerance", "", true, false, "T", "keyframe tolerance: glTF in weight (default 0.001); .wrl in scene units "
-                                                       "(default 1e-4 of the face's size)"});
+  opts.push_back({"--tolerance", "", true, false, "F",
+                  "how far points and translations may stray from the sampled animation, as a fraction of the "
+                  "face's size (default 1e-4)"});
+  opts.push_back({"--weight-tolerance", "", true, false, "W", "the same for weight curves, in weight units (default 0.001)"});
+  opts.push_back({"--rotation-tolerance", "", true, false, "RAD", "the same for rotations, in radians (default 0.0005)"});
   opts.push_back({"--loop", "", false, false, "", ".wrl: loop the animation from load (else a click on the face plays it)"});
   opts.push_back({"--compact", "", false, false, "", ".wrl: a Script blends the sparse offsets from per-expression weights "
                                                      "(smaller; needs ECMAScript)"});
@@ -50,10 +53,14 @@ int runBake(int argc, char** argv) {
   if (args.helpRequested()) return kExitOk;
   std::string out = args.get("--output");
   bool to_vrml = endsWith(out, ".wrl");
-  std::optional<double> tolerance;
-  if (args.has("--tolerance")) {
-    tolerance = parseNumber(args.get("--tolerance"));
-    if (!tolerance || *tolerance < 0) return args.usageError("--tolerance needs a number >= 0");
+  // One meaning for each tolerance, whatever the output (iface/bake/baked.h).
+  BakeTolerance tolerance;
+  for (auto [name, field] : {std::pair{"--tolerance", &tolerance.position}, std::pair{"--weight-tolerance", &tolerance.weight},
+                             std::pair{"--rotation-tolerance", &tolerance.rotation}}) {
+    if (!args.has(name)) continue;
+    std::optional<double> t = parseNumber(args.get(name));
+    if (!t || *t < 0) return args.usageError(std::string(name) + " needs a number >= 0");
+    *field = *t;
   }
   if (!to_vrml && (args.has("--loop") || args.has("--compact")))
     return args.usageError("--loop and --compact are for .wrl output");
@@ -61,7 +68,7 @@ int runBake(int argc, char** argv) {
   GltfOptions go;
   if (!to_vrml) {
     if (!gltfOptionsFrom(args, go)) return kExitUsage;
-    if (tolerance) go.weight_tolerance = *tolerance;
+    go.tolerance = tolerance;
   }
 #else
   if (!to_vrml) return args.usageError("this build writes .wrl only (built without glTF)");
@@ -76,7 +83,7 @@ int runBake(int argc, char** argv) {
     VrmlBakeOptions vo;
     vo.loop = args.has("--loop");
     vo.compact = args.has("--compact");
-    if (tolerance) vo.tolerance = *tolerance;
+    vo.tolerance = tolerance;
     VrmlBakeReport report;
     auto scene = bakeToVrml(*in.rig, tl, vo, &report, sink);
     printDiagnostics(sink, args.has("--quiet"));

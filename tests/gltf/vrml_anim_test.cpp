@@ -182,14 +182,18 @@ TEST_F(BakeWrl, ParsesAndCastleReadsIt) {
 // within the tolerance.
 TEST_F(BakeWrl, InterpolatorsPlayTheTimelineWithinTolerance) {
   std::string out = dir_ + "/p.wrl";
-  const double tol = 0.001;  // scene units
+  const double fraction = 0.0003;  // of the face's size (its largest mesh bounding-box diagonal)
   auto r = test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + out + " --loop --tolerance " +
-                     std::to_string(tol));
+                     std::to_string(fraction));
   ASSERT_EQ(r.status, 0) << r.err;
   DiagnosticSink sink;
   auto rig = FaceRig::load(dir_ + "/head.rig", sink);
   auto baked = parseVrmlFile(out, ParseOptions{}, sink);
   ASSERT_TRUE(rig && baked) << sink.formatAll();
+  double size = 0;
+  for (const RigMesh& m : rig->meshes())
+    if (!m.is_normal) size = std::max<double>(size, m.diagonal);
+  const double tol = fraction * size;  // scene units
   anim::WeightTimeline tl;
   ASSERT_TRUE(timeline(*rig, tl));
   ASSERT_EQ(tl.frames, 121u);

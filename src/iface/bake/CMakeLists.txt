@@ -1,3 +1,3 @@
 iface_add_library(iface_bake
-  SOURCES reduce.cpp
-  DEPS iface_base)
+  SOURCES reduce.cpp baked.cpp
+  DEPS iface_base iface_rig iface_anim)

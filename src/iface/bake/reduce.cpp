@@ -6,45 +6,6 @@
 
 namespace iface {
 
-// Greedy, from each kept key as far as a straight line can reach: the line from the kept value
-// v_i to a candidate end v_c stays within `tolerance` of every sample between them exactly when
-// its slope lies inside every sample's interval [(v_f - tol - v_i)/(f - i), (v_f + tol - v_i)/(f - i)]
-// (frames are evenly spaced), so each frame is looked at once per component: O(frames x components).
-std::vector<std::size_t> reduceLinear(const std::vector<float>& values, std::size_t frames, std::size_t comps,
-                                      double tolerance) {
-  std::vector<std::size_t> keep;
-  if (frames == 0) return keep;
-  keep.push_back(0);
-  std::vector<double> lo(comps), hi(comps);
-  std::size_t i = 0;
-  while (i + 1 < frames) {
-    std::fill(lo.begin(), lo.end(), -1e300);
-    std::fill(hi.begin(), hi.end(), 1e300);
-    std::size_t best = i + 1;
-    for (std::size_t c = i + 1; c < frames; ++c) {
-      double span = static_cast<double>(c - i);
-      bool end_ok = true;
-      for (std::size_t k = 0; k < comps && end_ok; ++k) {
-        double slope = (static_cast<double>(values[c * comps + k]) - values[i * comps + k]) / span;
-        // A little slack for rounding: the check is exact in real numbers.
-        end_ok = slope >= lo[k] - 1e-12 && slope <= hi[k] + 1e-12;
-      }
-      if (end_ok) best = c;
-      bool open = true;
-      for (std::size_t k = 0; k < comps; ++k) {
-        double v0 = values[i * comps + k], vc = values[c * comps + k];
-        lo[k] = std::max(lo[k], (vc - tolerance - v0) / span);
-        hi[k] = std::min(hi[k], (vc + tolerance - v0) / span);
-        if (lo[k] > hi[k]) open = false;
-      }
-      if (!open) break;
-    }
-    keep.push_back(best);
-    i = best;
-  }
-  return keep;
-}
-
 namespace {
 struct Q {
   double x, y, z, w;
@@ -82,25 +43,63 @@ double angleBetween(const Q& a, Q b) {
 }
 }  // namespace
 
-std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::size_t frames, double tolerance) {
+// Greedy, from each kept key as far as the interpolation can reach. For the linear components:
+// the line from the kept value v_i to a candidate end v_c stays within tolerance t of every sample
+// between them exactly when its slope lies inside every sample's interval
+// [(v_f - t - v_i)/(f - i), (v_f + t - v_i)/(f - i)] (frames are evenly spaced), so each frame is
+// looked at once per component; once an interval is empty no later end can work. For rotations,
+// each candidate end is checked against every frame in between (spherical interpolation has no
+// such interval form); the first failing end stops the search.
+std::vector<std::size_t> reduceJoint(const std::vector<float>& values, std::size_t comps,
+                                     const std::vector<double>& tolerances, const std::vector<float>* quats,
+                                     double rotation_tolerance, std::size_t frames) {
   std::vector<std::size_t> keep;
   if (frames == 0) return keep;
   keep.push_back(0);
+  std::vector<double> lo(comps), hi(comps);
   std::size_t i = 0;
   while (i + 1 < frames) {
+    std::fill(lo.begin(), lo.end(), -1e300);
+    std::fill(hi.begin(), hi.end(), 1e300);
     std::size_t best = i + 1;
-    for (std::size_t c = i + 2; c < frames; ++c) {
-      Q a = at(quats, i), b = at(quats, c);
-      bool ok = true;
-      for (std::size_t f = i + 1; f < c && ok; ++f)
-        ok = angleBetween(slerp(a, b, static_cast<double>(f - i) / static_cast<double>(c - i)), at(quats, f)) <= tolerance;
-      if (!ok) break;
-      best = c;
+    for (std::size_t c = i + 1; c < frames; ++c) {
+      double span = static_cast<double>(c - i);
+      bool end_ok = true;
+      for (std::size_t k = 0; k < comps && end_ok; ++k) {
+        double slope = (static_cast<double>(values[c * comps + k]) - values[i * comps + k]) / span;
+        // A little slack for rounding: the check is exact in real numbers.
+        end_ok = slope >= lo[k] - 1e-12 && slope <= hi[k] + 1e-12;
+      }
+      if (quats && c > i + 1) {
+        Q a = at(*quats, i), b = at(*quats, c);
+        bool rot_ok = true;
+        for (std::size_t f = i + 1; f < c && rot_ok; ++f)
+          rot_ok = angleBetween(slerp(a, b, static_cast<double>(f - i) / span), at(*quats, f)) <= rotation_tolerance;
+        if (!rot_ok) break;
+      }
+      if (end_ok) best = c;
+      bool open = true;
+      for (std::size_t k = 0; k < comps; ++k) {
+        double v0 = values[i * comps + k], vc = values[c * comps + k];
+        lo[k] = std::max(lo[k], (vc - tolerances[k] - v0) / span);
+        hi[k] = std::min(hi[k], (vc + tolerances[k] - v0) / span);
+        if (lo[k] > hi[k]) open = false;
+      }
+      if (!open) break;
     }
     keep.push_back(best);
     i = best;
   }
   return keep;
+}
+
+std::vector<std::size_t> reduceLinear(const std::vector<float>& values, std::size_t frames, std::size_t comps,
+                                      double tolerance) {
+  return reduceJoint(values, comps, std::vector<double>(comps, tolerance), nullptr, 0, frames);
+}
+
+std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::size_t frames, double tolerance) {
+  return reduceJoint({}, 0, {}, &quats, tolerance, frames);
 }
 
 }  // namespace iface

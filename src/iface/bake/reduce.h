@@ -17,4 +17,12 @@ std::vector<std::size_t> reduceLinear(const std::vector<float>& values, std::siz
 // tolerance: radians.
 std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::size_t frames, double tolerance);
 
+// One set of keys for several tracks of the same frames: `components` linear values per frame,
+// each within its own tolerance (tolerances[k], in that value's unit), and, when `quats` is given,
+// unit quaternions (x, y, z, w per frame) within `rotation_tolerance` (radians). reduceLinear and
+// reduceRotations are its one-kind cases.
+std::vector<std::size_t> reduceJoint(const std::vector<float>& values, std::size_t components,
+                                     const std::vector<double>& tolerances, const std::vector<float>* quats,
+                                     double rotation_tolerance, std::size_t frames);
+
 }  // namespace iface

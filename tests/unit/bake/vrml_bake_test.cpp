@@ -14,9 +14,9 @@ namespace iface {
 namespace {
 
 // z: the third corner's height; angle: the Transform's rotation about Z (radians, as text).
-std::string face(const std::string& z, const std::string& angle) {
+std::string face(const std::string& z, const std::string& angle, const std::string& center = "0 0 0") {
   return "#VRML V2.0 utf8\n"
-         "DEF Head Transform { rotation 0 0 1 " + angle + " children [\n"
+         "DEF Head Transform { center " + center + " rotation 0 0 1 " + angle + " children [\n"
          "  Shape { geometry IndexedFaceSet {\n"
          "    coord DEF Mesh Coordinate { point [ 0 0 0, 1 0 0, 0 1 " + z + " ] }\n"
          "    normal DEF Normals Normal { vector [ 0 0 1 ] } normalIndex [ 0 0 0 -1 ]\n"
@@ -37,21 +37,32 @@ struct Baked {
   }
 };
 
+// The rig of the face (canonical, lift, turn), the Transform's centre at `center`.
+std::unique_ptr<FaceRig> rigOf(std::vector<test::Parsed>& keep, DiagnosticSink& sink, const std::string& center = "0 0 0") {
+  keep.push_back(test::parse(face("0", "0", center), {}, "canonical.wrl"));
+  keep.push_back(test::parse(face("1", "0", center), {}, "lift.wrl"));
+  keep.push_back(test::parse(face("0", "1.5707963", center), {}, "turn.wrl"));
+  auto rig = FaceRig::extract(*keep[0].scene, {"lift", "turn"}, {keep[1].scene.get(), keep[2].scene.get()},
+                              ExtractOptions{}, sink);
+  EXPECT_TRUE(rig) << sink.formatAll();
+  return rig;
+}
+
 // Three frames at 10 fps: lift 0, 1, 0.5 and turn 0, 0, 1.
-std::unique_ptr<Baked> bake(bool loop) {
-  auto b = std::make_unique<Baked>();
-  b->keep.push_back(test::parse(face("0", "0"), {}, "canonical.wrl"));
-  b->keep.push_back(test::parse(face("1", "0"), {}, "lift.wrl"));
-  b->keep.push_back(test::parse(face("0", "1.5707963"), {}, "turn.wrl"));
-  b->rig = FaceRig::extract(*b->keep[0].scene, {"lift", "turn"}, {b->keep[1].scene.get(), b->keep[2].scene.get()},
-                            ExtractOptions{}, b->sink);
-  EXPECT_TRUE(b->rig) << b->sink.formatAll();
-  if (!b->rig) return b;
+anim::WeightTimeline timeline() {
   anim::WeightTimeline tl;
   tl.names = {"lift", "turn"};
   tl.fps = 10;
   tl.frames = 3;
   tl.weights = {0, 0, 1, 0, 0.5f, 1};
+  return tl;
+}
+
+std::unique_ptr<Baked> bake(bool loop) {
+  auto b = std::make_unique<Baked>();
+  b->rig = rigOf(b->keep, b->sink);
+  if (!b->rig) return b;
+  anim::WeightTimeline tl = timeline();
   VrmlBakeOptions o;
   o.loop = loop;
   b->scene = bakeToVrml(*b->rig, tl, o, &b->report, b->sink);
@@ -119,6 +130,54 @@ TEST(VrmlBake, WithoutLoopAClickStartsIt) {
   auto again = test::parse(text);
   EXPECT_FALSE(again.sink.hasErrors()) << again.all();
   EXPECT_EQ(again.sink.diagnostics().size(), 0u) << again.all();
+}
+
+// The bake stage itself, on the same face with the Transform's centre at (1, 0, 0): what both
+// writers are given.
+TEST(BakedAnimation, TracksByHand) {
+  std::vector<test::Parsed> keep;
+  DiagnosticSink sink;
+  auto rig = rigOf(keep, sink, "1 0 0");
+  ASSERT_TRUE(rig);
+  anim::WeightTimeline tl = timeline();
+  BakeContent content;
+  content.points = true;
+  auto b = BakedAnimation::make(*rig, tl, BakeTolerance{}, content, sink);
+  ASSERT_TRUE(b) << sink.formatAll();
+  EXPECT_EQ(b->times, (std::vector<float>{0, 0.1f, 0.2f}));
+  EXPECT_NEAR(b->duration, 0.2, 1e-12);
+  // The face's size: the diagonal of the triangle's box (1 x 1 x 0).
+  EXPECT_NEAR(b->face_size, std::sqrt(2.0), 1e-6);
+  EXPECT_NEAR(b->positionTolerance(), 1e-4 * std::sqrt(2.0), 1e-9);
+  // Each weight curve on its own: 0, 1, 0.5 and 0, 0, 1 bend at the middle frame, so all keys stay.
+  ASSERT_EQ(b->expression_weights.size(), 2u);
+  EXPECT_EQ(b->expression_weights[0].track.keys, (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(b->expression_weights[1].track.values, (std::vector<float>{0, 0, 1}));
+  // One moving mesh (the Normal node is not a point mesh): its third corner, lifted by the weight.
+  ASSERT_EQ(b->morphs.size(), 1u);
+  EXPECT_EQ(b->morphs[0].expressions, (std::vector<std::uint32_t>{0}));
+  EXPECT_EQ(b->morphs[0].moved, (std::vector<std::uint32_t>{2}));
+  EXPECT_EQ(b->morphs[0].points.values, (std::vector<float>{0, 1, 0, 0, 1, 1, 0, 1, 0.5f}));
+  // The turn: identity, identity, then 90 degrees about Z: (0, 0, sin 45, cos 45).
+  ASSERT_EQ(b->rigid.size(), 1u);
+  const BakedRigid& r = b->rigid[0];
+  ASSERT_EQ(r.rotation.values.size(), 12u);
+  EXPECT_NEAR(r.rotation.values[7], 1, 1e-6);
+  EXPECT_NEAR(r.rotation.values[10], std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(r.rotation.values[11], std::sqrt(0.5), 1e-6);
+  EXPECT_EQ(r.rotation.keys, (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(r.translation.keys, r.rotation.keys);
+  EXPECT_FALSE(r.translation.varies());
+  // Turning 90 degrees about Z around the centre (1, 0, 0) moves the origin to (1, -1, 0):
+  // T + C - R C = 0 + (1, 0, 0) - (0, 1, 0).
+  ASSERT_EQ(r.pivot_translation.values.size(), 9u);
+  EXPECT_NEAR(r.pivot_translation.values[6], 1, 1e-6);
+  EXPECT_NEAR(r.pivot_translation.values[7], -1, 1e-6);
+  EXPECT_NEAR(r.pivot_translation.values[8], 0, 1e-6);
+  EXPECT_NEAR(r.pivot_translation.values[3], 0, 1e-6);
+  // A timeline of other expressions is refused.
+  tl.names = {"lift"};
+  EXPECT_FALSE(BakedAnimation::make(*rig, tl, BakeTolerance{}, content, sink));
 }
 
 }  // namespace
