@@ -111,6 +111,13 @@ class Builder {
   void useExtension(const std::string& name, bool required = false);
 };
 
+// VRML97 colours are sRGB-encoded (browsers put them on screen as they are); glTF's colour
+// factors, COLOR_0 and light colours are linear (glTF 2.0 section 3.9.2). The sRGB transfer
+// function's inverse (IEC 61966-2-1): c / 12.92 up to 0.04045, else ((c + 0.055) / 1.055)^2.4.
+// Unit: colour component in [0, 1] both ways. Defined in scene_export.cpp.
+float srgbToLinear(float c);
+Vec3 srgbToLinear(const Vec3& c);
+
 // Adds a LINEAR sampler and a channel to it driving `path` of `node` (-1: none, for pointer
 // channels); returns the channel's index. Defined in rig_export.cpp.
 int addLinearChannel(tinygltf::Animation& anim, int input, int output, int node, const char* path);

@@ -246,14 +246,17 @@ void Builder::exportAnimation() {
           float tr = transparency ? interpolateLinear(transparency->interp->value("key").floats(),
                                                       transparency->interp->value("keyValue").floats(), 1, f)[0]
                                   : mat->value("transparency").asFloat();
-          values.insert(values.end(), {c[0], c[1], c[2], 1.0f - tr});
+          Vec3 lin = srgbToLinear(Vec3{c[0], c[1], c[2]});
+          values.insert(values.end(), {lin.x, lin.y, lin.z, 1.0f - tr});
         }
         pointer(channel(times, values, TINYGLTF_TYPE_VEC4, -1, "pointer"), base + "/pbrMetallicRoughness/baseColorFactor");
         if (transparency) model.materials[static_cast<std::size_t>(mi->second)].alphaMode = "BLEND";
       }
       if (emissive) {
         std::vector<float> times = timesOf(emissive->interp);
-        pointer(channel(times, emissive->interp->value("keyValue").floats(), TINYGLTF_TYPE_VEC3, -1, "pointer"),
+        std::vector<float> lin = emissive->interp->value("keyValue").floats();
+        for (float& c : lin) c = srgbToLinear(c);
+        pointer(channel(times, lin, TINYGLTF_TYPE_VEC3, -1, "pointer"),
                 base + "/emissiveFactor");
       }
     }

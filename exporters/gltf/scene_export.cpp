@@ -125,9 +125,17 @@ void Builder::warnNotCarried(const Node* n, const std::string& why) {
 
 // ---------------------------------------------------------------- materials and textures
 
+float srgbToLinear(float c) {
+  double v = std::clamp(static_cast<double>(c), 0.0, 1.0);
+  return static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+}
+
+Vec3 srgbToLinear(const Vec3& c) { return {srgbToLinear(c.x), srgbToLinear(c.y), srgbToLinear(c.z)}; }
+
 // Material (clause 6.29) to metallic-roughness (docs/gltf.md): base colour = diffuseColor, alpha =
 // 1 - transparency, metallic 0, roughness from shininess through the Blinn-Phong exponent
-// n = 128 * shininess and the GGX roughness sqrt(sqrt(2 / (n + 2))), emissive = emissiveColor.
+// n = 128 * shininess and the GGX roughness sqrt(sqrt(2 / (n + 2))), emissive = emissiveColor;
+// the colours converted from sRGB to linear.
 int Builder::exportMaterial(const Node* app, bool has_colors, bool& unlit) {
   unlit = false;
   auto it = material_of_appearance.find(app);
@@ -145,7 +153,7 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool& unlit) {
     useExtension("KHR_materials_unlit");
   } else {
     m.name = mat->def_name;
-    Vec3 d = vec3Of(mat->value("diffuseColor"));
+    Vec3 d = srgbToLinear(vec3Of(mat->value("diffuseColor")));
     float transparency = mat->value("transparency").asFloat();
     // Colour nodes replace the diffuse colour (clause 6.23): the factor becomes white.
     if (has_colors) d = Vec3(1, 1, 1);
@@ -153,7 +161,7 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool& unlit) {
     m.pbrMetallicRoughness.metallicFactor = 0;
     double n = 128.0 * mat->value("shininess").asFloat();
     m.pbrMetallicRoughness.roughnessFactor = std::clamp(std::sqrt(std::sqrt(2.0 / (n + 2.0))), 0.0, 1.0);
-    Vec3 e = vec3Of(mat->value("emissiveColor"));
+    Vec3 e = srgbToLinear(vec3Of(mat->value("emissiveColor")));
     m.emissiveFactor = {e.x, e.y, e.z};
     if (transparency > 0) m.alphaMode = "BLEND";
   }
@@ -304,7 +312,11 @@ bool Builder::addTriangles(tinygltf::Primitive& prim, const TriMesh& m, bool tex
     int view = addView(uv.data(), uv.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER);
     prim.attributes["TEXCOORD_0"] = addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, m.texcoords.size(), TINYGLTF_TYPE_VEC2);
   }
-  if (!m.colors.empty()) prim.attributes["COLOR_0"] = vec3Accessor(m.colors, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  if (!m.colors.empty()) {
+    std::vector<Vec3> linear(m.colors.size());
+    for (std::size_t i = 0; i < linear.size(); ++i) linear[i] = srgbToLinear(m.colors[i]);
+    prim.attributes["COLOR_0"] = vec3Accessor(linear, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  }
   prim.indices = indexAccessor(m.indices, m.positions.size());
   return true;
 }
@@ -340,7 +352,7 @@ bool Builder::addLines(tinygltf::Primitive& prim, const Node& g) {
     if (g.value("colorPerVertex").asBool() && g.value("colorIndex").ints().empty()) {
       std::vector<Vec3> c = points3(nullptr);
       const auto& f = color->value("color").floats();
-      for (std::size_t i = 0; i + 2 < f.size(); i += 3) c.push_back({f[i], f[i + 1], f[i + 2]});
+      for (std::size_t i = 0; i + 2 < f.size(); i += 3) c.push_back(srgbToLinear(Vec3{f[i], f[i + 1], f[i + 2]}));
       if (c.size() == pts.size()) prim.attributes["COLOR_0"] = vec3Accessor(c, TINYGLTF_TARGET_ARRAY_BUFFER, false);
     }
   prim.indices = indexAccessor(idx, pts.size());
@@ -355,7 +367,7 @@ bool Builder::addPoints(tinygltf::Primitive& prim, const Node& g) {
   if (const Node* color = g.child("color")) {
     std::vector<Vec3> c;
     const auto& f = color->value("color").floats();
-    for (std::size_t i = 0; i + 2 < f.size(); i += 3) c.push_back({f[i], f[i + 1], f[i + 2]});
+    for (std::size_t i = 0; i + 2 < f.size(); i += 3) c.push_back(srgbToLinear(Vec3{f[i], f[i + 1], f[i + 2]}));
     if (c.size() == pts.size()) prim.attributes["COLOR_0"] = vec3Accessor(c, TINYGLTF_TARGET_ARRAY_BUFFER, false);
   }
   return true;
@@ -426,7 +438,7 @@ int Builder::exportShape(const Node* shape) {
 int Builder::exportLight(const Node* n) {
   tinygltf::Light l;
   l.name = n->def_name;
-  Vec3 c = vec3Of(n->value("color"));
+  Vec3 c = srgbToLinear(vec3Of(n->value("color")));
   l.color = {c.x, c.y, c.z};
   l.intensity = n->value("intensity").asFloat();
   const std::string& t = n->type->name;

@@ -150,12 +150,20 @@ TEST(Gltf, MaterialMapping) {
                    "Shape { geometry Cone {} }\n");
   ASSERT_EQ(e.model.materials.size(), 2u);
   const auto& m = e.model.materials[0];
-  EXPECT_EQ(m.pbrMetallicRoughness.baseColorFactor, (std::vector<double>{0.5, 0.25, 1, 0.75}));
+  // VRML colours are sRGB, glTF's factors linear: c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055)^2.4
+  // (IEC 61966-2-1), worked by hand: 0.5 -> 0.526066^2.4 = exp(2.4 ln 0.526066) = exp(-1.541570)
+  // = 0.214041; 0.25 -> 0.289100^2.4 = exp(-2.978371) = 0.050876; 1 -> 1. Alpha is not a colour.
+  ASSERT_EQ(m.pbrMetallicRoughness.baseColorFactor.size(), 4u);
+  EXPECT_NEAR(m.pbrMetallicRoughness.baseColorFactor[0], 0.214041, 1e-6);
+  EXPECT_NEAR(m.pbrMetallicRoughness.baseColorFactor[1], 0.050876, 1e-6);
+  EXPECT_NEAR(m.pbrMetallicRoughness.baseColorFactor[2], 1.0, 1e-7);
+  EXPECT_NEAR(m.pbrMetallicRoughness.baseColorFactor[3], 0.75, 1e-7);
   EXPECT_EQ(m.alphaMode, "BLEND");
   EXPECT_EQ(m.pbrMetallicRoughness.metallicFactor, 0.0);
   // shininess 0.2: n = 25.6, roughness = sqrt(sqrt(2 / 27.6)) = 0.518838...
   EXPECT_NEAR(m.pbrMetallicRoughness.roughnessFactor, 0.518838, 1e-5);
-  EXPECT_NEAR(m.emissiveFactor[0], 0.1, 1e-7);
+  // 0.1 -> 0.146919^2.4 = exp(-4.602893) = 0.010023.
+  EXPECT_NEAR(m.emissiveFactor[0], 0.010023, 1e-6);
   // No Material: drawn unlit (clause 6.5).
   EXPECT_TRUE(e.model.materials[1].extensions.count("KHR_materials_unlit"));
 }
@@ -194,10 +202,25 @@ TEST(Gltf, VertexSplitByCreaseAndColors) {
   EXPECT_EQ(e.model.materials[0].pbrMetallicRoughness.baseColorFactor[0], 1.0);
 }
 
+TEST(Gltf, VertexColoursAreLinear) {
+  auto e = convert("Shape { geometry PointSet { coord Coordinate { point [ 0 0 0, 1 0 0 ] } color Color { color [ 0.5 0.25 0.04, 0 1 0.1 ] } } }\n");
+  const auto& prim = e.model.meshes[0].primitives[0];
+  auto col = read<float>(e.model, prim.attributes.at("COLOR_0"));
+  // The hand values of Gltf.MaterialMapping and Gltf.LightsAndViewpoints.
+  std::vector<double> want = {0.214041, 0.050876, 0.003096, 0, 1, 0.010023};
+  ASSERT_EQ(col.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(col[i], want[i], 1e-6) << i;
+}
+
 TEST(Gltf, LightsAndViewpoints) {
-  auto e = convert("DEF Sun DirectionalLight { direction 0 -1 0 color 1 0.5 0 }\nViewpoint { position 0 1 5 fieldOfView 0.6 }\n");
+  auto e = convert("DEF Sun DirectionalLight { direction 0 -1 0 color 1 0.5 0.04 }\nViewpoint { position 0 1 5 fieldOfView 0.6 }\n");
   ASSERT_EQ(e.model.lights.size(), 1u);
   EXPECT_EQ(e.model.lights[0].type, "directional");
+  // Linear light colour: 1 -> 1, 0.5 -> 0.214041, and 0.04 on the straight part: 0.04 / 12.92.
+  ASSERT_EQ(e.model.lights[0].color.size(), 3u);
+  EXPECT_NEAR(e.model.lights[0].color[0], 1.0, 1e-7);
+  EXPECT_NEAR(e.model.lights[0].color[1], 0.214041, 1e-6);
+  EXPECT_NEAR(e.model.lights[0].color[2], 0.003096, 1e-6);
   ASSERT_EQ(e.model.cameras.size(), 1u);
   EXPECT_NEAR(e.model.cameras[0].perspective.yfov, 0.6, 1e-7);
   // The light's node turns -Z onto (0,-1,0).
