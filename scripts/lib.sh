@@ -9,7 +9,7 @@ IFACE_JOBS="${IFACE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # independent VRML reader the tests run on baked files as a separate program (nothing links it);
 # chromium is the web browser the tests play glTF files in (through npm's playwright-core).
 # emscripten (with binaryen and node-acorn, which its Debian packaging runs) compiles the animator
-# to WebAssembly.
+# to WebAssembly for `iface studio`; libcivetweb-dev (MIT) is the studio's HTTP/WebSocket server.
 IFACE_APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   zlib1g-dev nlohmann-json3-dev libopenmesh-dev libtinygltf-dev libdraco-dev draco libeigen3-dev
@@ -17,7 +17,7 @@ IFACE_APT_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   view3dscene chromium
-  emscripten binaryen node-acorn
+  emscripten binaryen node-acorn libcivetweb-dev
 )
 
 log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }

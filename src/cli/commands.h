@@ -15,4 +15,5 @@ int runConvert(int argc, char** argv);
 int runBake(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runSheet(int argc, char** argv);
+int runStudio(int argc, char** argv);
 }  // namespace iface::cli

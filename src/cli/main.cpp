@@ -32,6 +32,9 @@ const Verb kVerbs[] = {
     {"live", iface::cli::runLive, "drive the face from commands on stdin; one JSON line of weights per frame"},
     {"render", iface::cli::runRender, "draw a preview PNG of a VRML file or a posed rig"},
     {"sheet", iface::cli::runSheet, "a contact sheet PNG: the canonical face and every expression"},
+#if IFACE_HAVE_STUDIO
+    {"studio", iface::cli::runStudio, "a web page that animates the face live (modeler, layers, script; --serve)"},
+#endif
 };
 
 void printUsage(std::FILE* f) {

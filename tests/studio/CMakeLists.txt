@@ -1,4 +1,5 @@
-# The WebAssembly animator (src/wasm) against the native one, in Node (from the setup).
+# The studio (docs/studio.md): the WebAssembly animator against the native one (Node), and the page
+# in headless Chromium (playwright-core). Node and the npm tools come from the setup.
 find_program(IFACE_NODE node)
 if(NOT IFACE_NODE)
   message(WARNING "node not found: the studio tests are not registered")
@@ -8,3 +9,6 @@ set(_args --iface $<TARGET_FILE:iface> --web ${CMAKE_BINARY_DIR}/web --head ${CM
           --source ${CMAKE_SOURCE_DIR})
 add_test(NAME studio.wasm_weights COMMAND ${IFACE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/wasm_weights.mjs ${_args})
 set_tests_properties(studio.wasm_weights PROPERTIES LABELS studio TIMEOUT 120)
+# Node 20's WebSocket client (the test plays the director) is behind a flag.
+add_test(NAME studio.page COMMAND ${IFACE_NODE} --experimental-websocket ${CMAKE_CURRENT_SOURCE_DIR}/page.mjs ${_args})
+set_tests_properties(studio.page PROPERTIES LABELS studio TIMEOUT 300)
