@@ -9,6 +9,5 @@ set(_args --iface $<TARGET_FILE:iface> --web ${CMAKE_BINARY_DIR}/web --head ${CM
           --source ${CMAKE_SOURCE_DIR})
 add_test(NAME studio.wasm_weights COMMAND ${IFACE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/wasm_weights.mjs ${_args})
 set_tests_properties(studio.wasm_weights PROPERTIES LABELS studio TIMEOUT 120)
-# Node 20's WebSocket client (the test plays the director) is behind a flag.
-add_test(NAME studio.page COMMAND ${IFACE_NODE} --experimental-websocket ${CMAKE_CURRENT_SOURCE_DIR}/page.mjs ${_args})
+add_test(NAME studio.page COMMAND ${IFACE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/page.mjs ${_args})
 set_tests_properties(studio.page PROPERTIES LABELS studio TIMEOUT 300)

@@ -3,6 +3,7 @@
 // each checked against something computed apart from the page: native `iface weights` runs,
 // `iface render` pictures, the numbers the test itself typed.
 import fs from 'node:fs';
+import crypto from 'node:crypto';
 import net from 'node:net';
 import path from 'node:path';
 import { spawn } from 'node:child_process';
@@ -37,6 +38,59 @@ await new Promise((resolve, reject) => {
 const url = `http://127.0.0.1:${port}/`;
 const t0 = Date.now();
 const stamp = () => `[${((Date.now() - t0) / 1000).toFixed(1)} s]`;
+
+// A minimal RFC 6455 client: the opening handshake (section 4.1), masked text frames out
+// (section 5.3), unmasked text frames in (payloads below 64 KiB).
+function wsConnect(p, origin) {
+  return new Promise((resolve, reject) => {
+    const sock = net.connect(p, '127.0.0.1');
+    const key = crypto.randomBytes(16).toString('base64');
+    const c = { status: 0, messages: [], send: null, close: () => sock.destroy() };
+    let buf = Buffer.alloc(0);
+    let open = false;
+    sock.on('connect', () => sock.write(`GET /live HTTP/1.1\r\nHost: 127.0.0.1:${p}\r\nUpgrade: websocket\r\n` +
+      `Connection: Upgrade\r\nSec-WebSocket-Key: ${key}\r\nSec-WebSocket-Version: 13\r\n` +
+      (origin ? `Origin: ${origin}\r\n` : '') + '\r\n'));
+    sock.on('data', (d) => {
+      buf = Buffer.concat([buf, d]);
+      if (!open) {
+        const end = buf.indexOf('\r\n\r\n');
+        if (end < 0) return;
+        const head = buf.subarray(0, end).toString();
+        c.status = Number(/^HTTP\/1\.1 (\d+)/.exec(head)?.[1] || 0);
+        const accept = crypto.createHash('sha1').update(key + '258EAFA5-E914-47DA-95CA-C5AB0DC85B11').digest('base64');
+        if (c.status === 101 && !head.includes(`Sec-WebSocket-Accept: ${accept}`)) c.status = -1;
+        buf = buf.subarray(end + 4);
+        open = true;
+        resolve(c);
+      }
+      while (buf.length >= 2) {
+        let len = buf[1] & 0x7f, at = 2;
+        if (len === 126) {
+          if (buf.length < 4) return;
+          len = buf.readUInt16BE(2);
+          at = 4;
+        }
+        if (buf.length < at + len) return;
+        if ((buf[0] & 0x0f) === 1) c.messages.push(buf.subarray(at, at + len).toString());
+        buf = buf.subarray(at + len);
+      }
+    });
+    sock.on('error', (e) => (open ? null : reject(e)));
+    sock.on('close', () => (open ? null : resolve(c)));
+    c.send = (text) => {
+      const payload = Buffer.from(text);
+      const mask = crypto.randomBytes(4);
+      const head = payload.length < 126 ? Buffer.from([0x81, 0x80 | payload.length])
+        : Buffer.from([0x81, 0x80 | 126, payload.length >> 8, payload.length & 255]);
+      sock.write(Buffer.concat([head, mask, payload.map((b, i) => b ^ mask[i % 4])]));
+    };
+    c.wait = async (n) => {
+      const until = Date.now() + 10000;
+      while (c.messages.length < n && Date.now() < until) await new Promise((r) => setTimeout(r, 50));
+    };
+  });
+}
 
 let browser;
 const errors = [];
@@ -191,19 +245,19 @@ try {
 
   console.log(stamp());
   // ---- 6. the WebSocket route drives the page ------------------------------------------------------
-  const ws = new WebSocket(`ws://127.0.0.1:${port}/live`);
-  const replies = [];
-  await new Promise((resolve, reject) => {
-    ws.onopen = resolve;
-    ws.onerror = () => reject(new Error('WebSocket connection failed'));
-  });
-  ws.onmessage = (m) => replies.push(JSON.parse(m.data));
-  ws.send('start Hello in lips\nstart Helo in lips');
-  const until = Date.now() + 10000;
-  while (replies.length < 2 && Date.now() < until) await new Promise((r) => setTimeout(r, 50));
-  ws.send('alpha emotions 0.25');
-  while (replies.length < 3 && Date.now() < until) await new Promise((r) => setTimeout(r, 50));
-  ws.close();
+  // A director written here from RFC 6455 (no WebSocket library: Node 18 has none), so the
+  // server's side is checked against the protocol, not against a client from the same code base.
+  const director = await wsConnect(port);
+  check(director.status === 101, `the WebSocket handshake is accepted (${director.status})`);
+  director.send('start Hello in lips\nstart Helo in lips');
+  await director.wait(2);
+  director.send('alpha emotions 0.25');
+  await director.wait(3);
+  const replies = director.messages.map((m) => JSON.parse(m));
+  director.close();
+  const foreign = await wsConnect(port, 'http://example.com');
+  check(foreign.status !== 101, `a browser page of another origin is refused (${foreign.status})`);
+  foreign.close();
   check(replies.length === 3, `three answers on the socket (${JSON.stringify(replies)})`);
   check(replies[0].ok && !replies[1].ok && replies[2].ok, 'good lines accepted, the bad one refused, the stream goes on');
   const d = replies[1].diagnostics.find((x) => x.severity === 'error');
@@ -259,10 +313,18 @@ try {
   await linked.goto(`${url}?script=demo.script&t=12.5&play=0&ws=0`);
   await linked.waitForFunction(() => window.studio && window.studio.ready && window.studio.frames > 1, null, { timeout: 60000 });
   const at = await linked.evaluate(() => ({ time: window.studio.anim.time, w: Array.from(window.studio.anim.weights), script: document.getElementById('script').value }));
-  const demo = nativeWeights(o, rigFile, files, files.script, 2, 13);
+  const demo = nativeWeights(o, rigFile, files, files.script, 2, 14);
   const r125 = demo.rows.find((x) => x[0] === 12.5);
   check(at.time === 12.5 && at.script === fs.readFileSync(files.script, 'utf8'), 'script= and t= open the demo script at 12.5 s');
   check(at.w.every((x, j) => Math.abs(x - r125[j + 1]) <= 1e-6), 'the linked moment has the native weights at 12.5 s');
+  // Keys: → one second on, space plays.
+  await linked.click('header b');
+  await linked.keyboard.press('ArrowRight');
+  const on = await linked.evaluate(() => ({ time: window.studio.anim.time, w: Array.from(window.studio.anim.weights) }));
+  const r135 = demo.rows.find((x) => x[0] === 13.5);
+  check(on.time === 13.5 && on.w.every((x, j) => Math.abs(x - r135[j + 1]) <= 1e-6), `→ moves to 13.5 s with the native weights (${on.time})`);
+  await linked.keyboard.press(' ');
+  check(await linked.evaluate(() => window.studio.playing), 'space plays');
   if (process.env.IFACE_STUDIO_SHOT) fs.copyFileSync(path.join(o.tmp, 'page.png'), process.env.IFACE_STUDIO_SHOT);
   if (process.env.IFACE_STUDIO_PAGE_SHOT) await page.screenshot({ path: process.env.IFACE_STUDIO_PAGE_SHOT });
   check(errors.length === 0, `no console error on the way (${errors.join('; ')})`);
