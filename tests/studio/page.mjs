@@ -243,6 +243,15 @@ try {
   const moved = sampled.filter(([, w]) => w.some((x) => Math.abs(x) > 0.05)).length;
   check(worstLive <= 1e-6 && moved >= 4, `buttons and alpha slider equal the native script (worst ${worstLive.toExponential(2)}, ${moved} moving samples)`);
 
+  // Reordering: ↑ moves a row up (earlier: affects the face less); dragging a row onto another puts
+  // it in that place.
+  const orderOf = () => page.evaluate(() => window.studio.anim.order.join(' '));
+  const rows = () => page.$$eval('.group', (els) => els.map((e) => e.dataset.group).join(' '));
+  check((await orderOf()) === 'lips emotions', 'the script\'s order: lips, emotions');
+  await page.click('.group[data-group=emotions] button.up');
+  check((await orderOf()) === 'emotions lips' && (await rows()) === 'emotions lips', '↑ puts emotions first, in the runtime and on the page');
+  await page.dragAndDrop('.group[data-group=lips] .head b', '.group[data-group=emotions] .head b');
+  check((await orderOf()) === 'lips emotions' && (await rows()) === 'lips emotions', `dragging lips onto emotions puts it first (${await orderOf()})`);
   console.log(stamp());
   // ---- 6. the WebSocket route drives the page ------------------------------------------------------
   // A director written here from RFC 6455 (no WebSocket library: Node 18 has none), so the
