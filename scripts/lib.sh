@@ -12,7 +12,7 @@ IFACE_JOBS="${IFACE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # and libsamplerate read audio; espeak-ng (GPL, run as a program, never linked) and sox make the
 # demo's line of dialogue and the speech tests' recordings.
 # emscripten (with binaryen and node-acorn, which its Debian packaging runs) compiles the animator
-# to WebAssembly.
+# to WebAssembly for `iface studio`; libcivetweb-dev (MIT) is the studio's HTTP/WebSocket server.
 IFACE_APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git ccache
   zlib1g-dev nlohmann-json3-dev libopenmesh-dev libtinygltf-dev libdraco-dev draco libeigen3-dev
@@ -23,6 +23,7 @@ IFACE_APT_PACKAGES=(
   libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us pocketsphinx-testdata libsndfile1-dev libsamplerate0-dev
   espeak-ng sox
   emscripten binaryen node-acorn
+  emscripten binaryen node-acorn libcivetweb-dev
 )
 
 log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }

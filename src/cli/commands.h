@@ -16,4 +16,5 @@ int runBake(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runSheet(int argc, char** argv);
 int runLipsync(int argc, char** argv);
+int runStudio(int argc, char** argv);
 }  // namespace iface::cli
