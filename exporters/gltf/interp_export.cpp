@@ -29,6 +29,18 @@ std::string label(const Node* n) { return n->type->name + (n->def_name.empty() ?
 
 Quat q4(const std::array<float, 4>& a) { return Quat::fromAxisAngle(a[0], a[1], a[2], a[3]); }
 
+// A ProximitySensor whose box encloses the world sends enterTime at load (clause 6.38: it "can be
+// used to start up animations ... as soon as a world is loaded"); routed to a TimeSensor's
+// startTime it starts that sensor at load, as a glTF clip starts. "Encloses the world": a box of
+// at least kWorldBox in every direction (what `iface bake --loop` writes is 1e9).
+constexpr double kWorldBox = 1e6;  // Unit: scene units.
+bool startsAtLoad(const Route& r) {
+  if (!r.from->type->builtin || r.from->type->name != "ProximitySensor" || r.from_event != "enterTime") return false;
+  if (r.to_event != "set_startTime" && r.to_event != "startTime") return false;
+  const auto& size = r.from->value("size").floats();
+  return size.size() == 3 && size[0] >= kWorldBox && size[1] >= kWorldBox && size[2] >= kWorldBox;
+}
+
 }  // namespace
 
 // What the scene's routes animate, found before the nodes are exported (so that the nodes that
@@ -38,12 +50,15 @@ void Builder::analyseAnimation(const Scene& s) {
   for (const Statement& st : s.root.statements)
     if (st.kind == Statement::Kind::kRoute && st.route->from && st.route->to) from[st.route->from].push_back(st.route);
   std::set<const Node*> sensor_started, script_driven;
+  std::vector<const Route*> load_starts;
   for (const Statement& st : s.root.statements) {
     if (st.kind != Statement::Kind::kRoute) continue;
     const Route* r = st.route;
     if (!r->from || !r->to) continue;
+    if (isTimeSensor(r->to) && startsAtLoad(*r)) load_starts.push_back(r);
     if (isTimeSensor(r->to) && (r->to_event == "set_startTime" || r->to_event == "startTime" ||
-                                r->to_event == "set_stopTime" || r->to_event == "set_enabled"))
+                                r->to_event == "set_stopTime" || r->to_event == "set_enabled") &&
+        !startsAtLoad(*r))
       sensor_started.insert(r->to);
     if (isInterpolator(r->to) && (r->to_event == "set_fraction") && !isTimeSensor(r->from)) script_driven.insert(r->to);
   }
@@ -79,6 +94,12 @@ void Builder::analyseAnimation(const Scene& s) {
       for (const Route* rr : t.routes) converted_routes.insert(rr);
     }
   }
+  // The load start is what a glTF clip does anyway: carried, not lost.
+  for (const Route* r : load_starts)
+    if (animated_nodes.count(r->to) && !sensor_started.count(r->to)) {
+      converted_routes.insert(r);
+      animated_nodes.insert(r->from);
+    }
   for (const Node* ts : sensor_started)
     if (animated_nodes.count(ts))
       sink.warning(ts->loc, label(ts) + " is started by an event (a sensor or a Script sets its startTime): the glTF "

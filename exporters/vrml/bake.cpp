@@ -13,6 +13,9 @@ namespace iface {
 
 namespace {
 
+// The edge of the ProximitySensor box that starts a looping bake at load. Unit: scene units.
+constexpr float kWorldSize = 1e9f;
+
 class VrmlBaker {
  public:
   VrmlBaker(const FaceRig& rig, const BakedAnimation& b, const VrmlBakeOptions& o, VrmlBakeReport* r, DiagnosticSink& s)
@@ -39,7 +42,8 @@ class VrmlBaker {
     clock_->set("cycleInterval", FieldValue::ofDoubles(FieldType::SFTime, {baked_.duration}));
     clock_->set("loop", FieldValue::ofBool(o_.loop));
     addRoot(clock_);
-    if (!o_.loop) addTouchStart();
+    if (o_.loop) addLoadStart();
+    else addTouchStart();
     if (o_.compact) compactMeshes();
     else meshes();
     rigid();
@@ -86,6 +90,22 @@ class VrmlBaker {
     r->from = from;
     r->to = to;
     scene_->root.statements.push_back({Statement::Kind::kRoute, nullptr, nullptr, r});
+  }
+
+  // Looping from load, at the start of the clip. Time 0 is 1970 (clause 4.11), so a looping
+  // TimeSensor with startTime 0 is already running at load at a phase set by the wall clock, and it
+  // ignores set_startTime while active (clause 6.50). So the clock is kept inactive at load
+  // (stopTime 1 > startTime 0, both long past) and started by the enterTime of a ProximitySensor
+  // enclosing the world: clause 6.38 makes such a sensor send enterTime when the world is loaded
+  // with the viewer inside, "used to start up animations ... as soon as a world is loaded". The
+  // new startTime is after stopTime, so stopTime is ignored from then on and the clock loops.
+  void addLoadStart() {
+    clock_->set("stopTime", FieldValue::ofDoubles(FieldType::SFTime, {1}));  // Unit: seconds since 1970.
+    Node* start = node("ProximitySensor", "IFACE_Start");
+    // Unit: scene units; 1e9 in every direction encloses any place a viewer can be.
+    start->set("size", FieldValue::ofFloats(FieldType::SFVec3f, {kWorldSize, kWorldSize, kWorldSize}));
+    addRoot(start);
+    route(start, "enterTime", clock_, "set_startTime");
   }
 
   // Without looping, clicking the face (re)starts the animation (clause 6.51 TouchSensor

@@ -305,6 +305,26 @@ TEST(GltfVrmlAnimation, CoordinateInterpolatorIsOneMorphTargetPerKey) {
   EXPECT_EQ(read<float>(e.model, s.output), (std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1}));
 }
 
+// A TimeSensor started by a ProximitySensor enclosing the world (clause 6.38: enterTime at load)
+// runs from load, as a glTF clip does: nothing to warn about. A small box is a real event.
+TEST(GltfVrmlAnimation, AWorldProximitySensorStartsAtLoad) {
+  auto scene = [](const std::string& size) {
+    return "DEF Start ProximitySensor { size " + size + " }\n"
+           "DEF Clock TimeSensor { cycleInterval 1 loop TRUE stopTime 1 }\n"
+           "DEF Move PositionInterpolator { key [ 0 1 ] keyValue [ 0 0 0, 1 0 0 ] }\n"
+           "DEF T Transform { children Shape { geometry Box {} } }\n"
+           "ROUTE Start.enterTime TO Clock.set_startTime\n"
+           "ROUTE Clock.fraction_changed TO Move.set_fraction\n"
+           "ROUTE Move.value_changed TO T.set_translation\n";
+  };
+  auto world = convert(scene("1e9 1e9 1e9"));
+  EXPECT_EQ(world.sink.formatAll(), "");
+  EXPECT_EQ(world.model.animations.size(), 1u);
+  auto room = convert(scene("2 2 2"));
+  EXPECT_THAT(room.sink.formatAll(), ::testing::HasSubstr("TimeSensor 'Clock' is started by an event"));
+  EXPECT_THAT(room.sink.formatAll(), ::testing::HasSubstr("ProximitySensor 'Start' is not carried"));
+}
+
 TEST(GltfVrmlAnimation, MaterialColourThroughAnimationPointer) {
   auto e = convert(
       "Shape { appearance Appearance { material DEF M Material { diffuseColor 1 0 0 } } geometry Sphere {} }\n"

@@ -82,6 +82,14 @@ TEST(VrmlBake, InterpolatorsByHand) {
   EXPECT_NEAR(clock->value("cycleInterval").asTime(), 0.2, 1e-12);
   EXPECT_TRUE(clock->value("loop").asBool());
   EXPECT_EQ(b->def("IFACE_Touch"), nullptr);
+  // Started at load by a world-enclosing ProximitySensor (clause 6.38), inactive before that: its
+  // stopTime (1 s after 1970) is after its startTime (0) and long past (clause 6.50).
+  EXPECT_EQ(clock->value("startTime").asTime(), 0.0);
+  EXPECT_EQ(clock->value("stopTime").asTime(), 1.0);
+  const Node* start = b->def("IFACE_Start");
+  ASSERT_TRUE(start);
+  EXPECT_EQ(start->type->name, "ProximitySensor");
+  EXPECT_EQ(floats(start, "size"), (std::vector<float>{1e9f, 1e9f, 1e9f}));
 
   // The points: the lift has a corner at frame 1, so all three keys stay.
   const Node* ci = b->def("IFACE_Mesh_anim");
@@ -117,7 +125,8 @@ TEST(VrmlBake, InterpolatorsByHand) {
   EXPECT_THAT(routes, ::testing::IsSupersetOf({"IFACE_Clock.fraction_changed IFACE_Mesh_anim.set_fraction",
                                                "IFACE_Mesh_anim.value_changed Mesh.set_point",
                                                "IFACE_Normals_anim.value_changed Normals.set_vector",
-                                               "IFACE_Head_rotation.value_changed Head.set_rotation"}));
+                                               "IFACE_Head_rotation.value_changed Head.set_rotation",
+                                               "IFACE_Start.enterTime IFACE_Clock.set_startTime"}));
 }
 
 TEST(VrmlBake, WithoutLoopAClickStartsIt) {
