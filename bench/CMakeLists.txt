@@ -27,3 +27,8 @@ iface_add_bench(bake_bench bake_bench.cpp)
 target_link_libraries(bake_bench PRIVATE iface_gltf iface_anim_parsers)
 target_compile_definitions(bake_bench PRIVATE IFACE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(bake_bench iface)
+
+iface_add_bench(normals_bench normals_bench.cpp)
+target_link_libraries(normals_bench PRIVATE iface_rig)
+target_compile_definitions(normals_bench PRIVATE IFACE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(normals_bench iface)

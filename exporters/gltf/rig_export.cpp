@@ -79,13 +79,6 @@ int targetAccessor(Builder& b, const std::vector<Vec3>& delta, bool with_bounds,
   return b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, delta.size(), TINYGLTF_TYPE_VEC3, lo, hi);
 }
 
-// Overwrites an accessor's dense float data in the buffer (same size).
-void overwrite(Builder& b, int accessor, const std::vector<Vec3>& v) {
-  const auto& acc = b.model.accessors[static_cast<std::size_t>(accessor)];
-  const auto& view = b.model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
-  std::memcpy(b.bin.data() + view.byteOffset + acc.byteOffset, v.data(), v.size() * sizeof(Vec3));
-}
-
 int timesAccessor(Builder& b, const std::vector<float>& t) {
   int view = b.addView(t.data(), t.size() * 4);
   return b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, t.size(), TINYGLTF_TYPE_SCALAR, {t.front()}, {t.back()});
@@ -146,10 +139,10 @@ bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOpt
     const std::vector<Vec3>& base_pts = rig.meshes()[m].points;
     const TriMesh& tri = rec.tri;
     tinygltf::Primitive& prim = b.model.meshes[static_cast<std::size_t>(rec.mesh)].primitives[0];
-    // Base normals by the same computation as the posed ones (OpenMesh), so that unmoved vertices
-    // get exactly zero normal deltas.
-    std::vector<Vec3> base_n = posedVertexNormals(*rec.geometry, tri, base_pts);
-    if (!opts.draco) overwrite(b, prim.attributes.at("NORMAL"), base_n);
+    // Normal deltas are posed minus canonical normals of one computation (rig/normals.h). Computed
+    // normals at the canonical points are the base mesh's NORMAL attribute itself; explicit
+    // (file) normals stay the base, moved by the change of the computed ones.
+    const std::vector<Vec3> base_n = rec.geometry->child("normal") ? posedVertexNormals(*rec.geometry, tri, base_pts) : tri.normals;
     tinygltf::Value::Array names;
     for (std::size_t e = 0; e < ne; ++e) {
       std::vector<Vec3> dpos(tri.positions.size()), dnrm(tri.positions.size());

@@ -2,9 +2,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <thread>
 
 #include "iface/geom/mesh.h"
+#include "iface/geom/topology.h"
 #include "iface/scene/node.h"
 #include "iface/scene/field_values.h"
 
@@ -36,87 +36,12 @@ struct FlatFaces {
   const std::int32_t* face(std::size_t f) const { return idx.data() + start[f]; }
 };
 
-// Newell's method: the polygon's normal scaled by twice its area (exact for planar polygons,
-// robust for slightly non-planar ones).
-Vec3 newellFlat(const std::vector<Vec3>& pts, const std::int32_t* face, std::size_t n) {
-  Vec3 nrm;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& a = pts[static_cast<std::size_t>(face[i])];
-    const Vec3& b = pts[static_cast<std::size_t>(face[(i + 1) % n])];
-    nrm.x += (a.y - b.y) * (a.z + b.z);
-    nrm.y += (a.z - b.z) * (a.x + b.x);
-    nrm.z += (a.x - b.x) * (a.y + b.y);
-  }
-  return nrm;
-}
-
-// Clause 6.23 creaseAngle: a corner of face f at point v averages (area-weighted) the normals of
-// the faces around v whose angle to f is below the crease angle. Faces around each point are
-// kept in one flat array (compressed rows), so large meshes cost no allocation per point.
-void creaseNormalsFlat(const std::vector<Vec3>& points, const FlatFaces& faces, float crease_angle, bool ccw,
-                       std::vector<Vec3>& out) {
-  const std::size_t nf = faces.count();
-  std::vector<Vec3> face_n(nf), face_u(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
-    face_n[f] = newellFlat(points, faces.face(f), faces.size(f)) * (ccw ? 0.5f : -0.5f);
-    face_u[f] = normalize(face_n[f]);
-  }
-  std::vector<std::uint32_t> row(points.size() + 1, 0);
-  for (std::int32_t v : faces.idx) ++row[static_cast<std::size_t>(v) + 1];
-  for (std::size_t i = 1; i < row.size(); ++i) row[i] += row[i - 1];
-  std::vector<std::uint32_t> around(faces.idx.size());
-  std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
-  for (std::size_t f = 0; f < nf; ++f)
-    for (std::size_t k = 0; k < faces.size(f); ++k) around[fill[static_cast<std::size_t>(faces.face(f)[k])]++] = static_cast<std::uint32_t>(f);
-  const float cos_crease = std::cos(crease_angle);
-  out.resize(faces.idx.size());
-  auto corners = [&](std::size_t f_begin, std::size_t f_end) {
-    for (std::size_t f = f_begin; f < f_end; ++f) {
-      const std::int32_t* face = faces.face(f);
-      for (std::size_t k = 0; k < faces.size(f); ++k) {
-        std::size_t v = static_cast<std::size_t>(face[k]);
-        Vec3 sum;
-        std::uint32_t prev = ~0u;
-        for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) {
-          std::uint32_t g = around[i];
-          if (g == prev) continue;  // a face that uses the point twice counts once
-          prev = g;
-          if (g == f || dot(face_u[f], face_u[g]) > cos_crease) sum += face_n[g];
-        }
-        Vec3 n = normalize(sum);
-        if (length(n) == 0) n = face_u[f];
-        if (length(n) == 0) {  // a degenerate face: its neighbours' normal, else +Z
-          Vec3 all;
-          for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) all += face_n[around[i]];
-          n = length(all) > 0 ? normalize(all) : Vec3{0, 0, 1};
-        }
-        out[faces.start[f] + k] = n;
-      }
-    }
-  };
-  // Large meshes take both halves at once (each corner's normal depends only on shared,
-  // read-only data). Unit of the threshold: faces.
-  constexpr std::size_t kParallelFaces = 50000;
-  if (nf >= kParallelFaces && std::thread::hardware_concurrency() > 1) {
-    std::thread second(corners, nf / 2, nf);
-    corners(0, nf / 2);
-    second.join();
-  } else {
-    corners(0, nf);
-  }
-}
-
 }  // namespace
 
 std::vector<Vec3> creaseNormals(const std::vector<Vec3>& points, const std::vector<std::vector<std::int32_t>>& faces,
                                 float crease_angle, bool ccw) {
-  FlatFaces flat;
-  for (const auto& f : faces) {
-    flat.idx.insert(flat.idx.end(), f.begin(), f.end());
-    flat.start.push_back(static_cast<std::uint32_t>(flat.idx.size()));
-  }
   std::vector<Vec3> out;
-  creaseNormalsFlat(points, flat, crease_angle, ccw, out);
+  MeshTopology(faces, points.size()).cornerNormals(points, crease_angle, ccw, out);
   return out;
 }
 
@@ -264,13 +189,10 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
         }
       }
   } else if (npv) {
-    creaseNormalsFlat(points, faces, crease, ccw, corner_normals);
+    // The one crease-normal computation (topology.h); posed meshes reuse the same topology.
+    MeshTopology(faces.idx, faces.start, points.size()).cornerNormals(points, crease, ccw, corner_normals);
   } else {
-    corner_normals.reserve(ncorners);
-    for (std::size_t f = 0; f < nf; ++f) {
-      Vec3 n = normalize(newellFlat(points, faces.face(f), faces.size(f)) * (ccw ? 1.0f : -1.0f));
-      for (std::size_t k = 0; k < faces.size(f); ++k) corner_normals.push_back(n);
-    }
+    flatCornerNormals(points, faces.idx, faces.start, ccw, corner_normals);
   }
 
   // Colors, as indices into the Color node's list (clause 6.23 colorPerVertex/colorIndex).

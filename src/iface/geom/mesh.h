@@ -33,15 +33,10 @@ struct TriMesh {
 
 // Per-corner normals from face normals and a crease angle (clause 6.23: faces meeting at an angle
 // below creaseAngle are smooth-shaded across their shared vertex). `faces` lists each polygon's
-// coordinate indices; the result has one normal per corner, in the same order.
+// coordinate indices; the result has one normal per corner, in the same order. Builds the mesh's
+// topology for one call: posed meshes keep a MeshTopology (topology.h) instead.
 std::vector<Vec3> creaseNormals(const std::vector<Vec3>& points, const std::vector<std::vector<std::int32_t>>& faces,
                                 float crease_angle, bool ccw);
-
-// The same computation done with OpenMesh for the adjacency (used by the rig for posed meshes,
-// and as an independent check of creaseNormals). Returns false, leaving `out` empty, when OpenMesh
-// cannot represent the faces (non-manifold input).
-bool creaseNormalsOpenMesh(const std::vector<Vec3>& points, const std::vector<std::vector<std::int32_t>>& faces,
-                           float crease_angle, bool ccw, std::vector<Vec3>& out);
 
 // Triangulates one planar polygon given by 3D points (its corner order); returns corner index
 // triples. Convex polygons are fanned; with convex = false, ear clipping in the polygon's plane

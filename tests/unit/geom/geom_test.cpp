@@ -1,12 +1,16 @@
 // Geometry from VRML nodes: triangulation, crease normals, IndexedFaceSet rules, primitives,
 // and the transform hierarchy. Expected values are worked out by hand in the comments.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include <cmath>
 #include <random>
 
 #include "iface/geom/flatten.h"
 #include "iface/geom/mesh.h"
+#include "iface/geom/topology.h"
 #include "unit/vrml97/helpers.h"
 
 namespace iface {
@@ -68,39 +72,120 @@ TEST(Geom, CreaseNormalsOnACube) {
   EXPECT_NEAR(flipped[0].z, 1.0f, kEps);
 }
 
-TEST(Geom, OpenMeshNormalsAgreeWithOwnImplementation) {
-  // A bumpy closed grid (a torus): manifold, so OpenMesh can represent it.
+// A second, brute-force reading of clause 6.23 creaseAngle: for the corner of face f at point v,
+// every face touching v (each once) whose normal is within the crease angle of f's adds its
+// vector area (half the sum of p_i x p_i+1, the same for any planar or non-planar polygon).
+std::vector<Vec3> bruteForceCreaseNormals(const std::vector<Vec3>& pts, const std::vector<std::vector<std::int32_t>>& faces,
+                                          float crease) {
+  std::vector<Vec3> area;
+  for (const auto& f : faces) {
+    Vec3 a;
+    for (std::size_t i = 0; i < f.size(); ++i) a += cross(pts[f[i]], pts[f[(i + 1) % f.size()]]) * 0.5f;
+    area.push_back(a);
+  }
+  std::vector<Vec3> out;
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (std::int32_t v : faces[f]) {
+      Vec3 sum;
+      for (std::size_t g = 0; g < faces.size(); ++g) {
+        if (std::find(faces[g].begin(), faces[g].end(), v) == faces[g].end()) continue;
+        if (g == f || dot(normalize(area[f]), normalize(area[g])) > std::cos(crease)) sum += area[g];
+      }
+      out.push_back(normalize(sum));
+    }
+  return out;
+}
+
+// A bumpy closed grid (a torus) of quads.
+void bumpyTorus(std::vector<Vec3>& pts, std::vector<std::vector<std::int32_t>>& faces, unsigned seed) {
   const int nu = 24, nv = 12;
-  std::vector<Vec3> pts;
-  std::mt19937 rng(7);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<float> jitter(-0.02f, 0.02f);
+  pts.clear();
+  faces.clear();
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       float u = 6.2831853f * i / nu, v = 6.2831853f * j / nv;
       float r = 1 + 0.3f * std::cos(v) + jitter(rng);
-      pts.push_back({r * std::cos(u), 0.3f * std::sin(v), r * std::sin(u)});
+      pts.push_back({r * std::cos(u), 0.3f * std::sin(v) + jitter(rng), r * std::sin(u)});
     }
-  std::vector<std::vector<std::int32_t>> faces;
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       int a = j * nu + i, b = j * nu + (i + 1) % nu, c = ((j + 1) % nv) * nu + (i + 1) % nu, d = ((j + 1) % nv) * nu + i;
       faces.push_back({a, d, c, b});
     }
-  for (float crease : {0.0f, 0.5f, 3.2f}) {
-    auto own = creaseNormals(pts, faces, crease, true);
-    std::vector<Vec3> om;
-    ASSERT_TRUE(creaseNormalsOpenMesh(pts, faces, crease, true, om));
-    ASSERT_EQ(om.size(), own.size());
-    for (std::size_t k = 0; k < own.size(); ++k) {
-      EXPECT_NEAR(own[k].x, om[k].x, 1e-4f) << k;
-      EXPECT_NEAR(own[k].y, om[k].y, 1e-4f) << k;
-      EXPECT_NEAR(own[k].z, om[k].z, 1e-4f) << k;
-    }
-  }
-  // A non-manifold fan (three faces on one edge) is refused, not mangled.
-  std::vector<Vec3> p3 = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+}
+
+void expectSameNormals(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_LT(length(a[k] - b[k]), 1e-4f) << "corner " << k;
+}
+
+TEST(Geom, CreaseNormalsMatchABruteForceReading) {
+  std::vector<Vec3> pts;
+  std::vector<std::vector<std::int32_t>> faces;
+  bumpyTorus(pts, faces, 7);
+  for (float crease : {0.0f, 0.2f, 0.5f, 3.2f}) expectSameNormals(creaseNormals(pts, faces, crease, true), bruteForceCreaseNormals(pts, faces, crease));
+  // What OpenMesh's half-edges cannot hold still gets the same normals: three faces on one edge,
+  // a face wound against its neighbour, and two fans meeting at one point.
+  std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0.2f}, {0.1f, 0.2f, 1}, {-1, 0, 0.3f}, {-1, -1, 0}};
+  std::vector<std::vector<std::int32_t>> odd = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {0, 2, 5}, {0, 5, 6}, {6, 5, 2}};
+  for (float crease : {0.3f, 1.0f, 3.2f}) expectSameNormals(creaseNormals(p, odd, crease, true), bruteForceCreaseNormals(p, odd, crease));
+  MeshTopology t(odd, p.size());
+  EXPECT_GT(t.detachedFaces(), 0u);
+}
+
+TEST(Geom, OneTopologyServesEveryPose) {
+  std::vector<Vec3> pts, moved;
+  std::vector<std::vector<std::int32_t>> faces;
+  bumpyTorus(pts, faces, 7);
+  std::vector<std::vector<std::int32_t>> same;
+  bumpyTorus(moved, same, 8);  // same connectivity, other points
+  MeshTopology topo(faces, pts.size());
+  ASSERT_TRUE(topo.valid());
   std::vector<Vec3> out;
-  EXPECT_FALSE(creaseNormalsOpenMesh(p3, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}, 0.5f, true, out));
+  for (int round = 0; round < 2; ++round) {
+    topo.cornerNormals(pts, 0.5f, true, out);
+    expectSameNormals(out, bruteForceCreaseNormals(pts, faces, 0.5f));
+    topo.cornerNormals(moved, 0.5f, true, out);
+    expectSameNormals(out, bruteForceCreaseNormals(moved, faces, 0.5f));
+  }
+  // ccw FALSE flips every normal.
+  std::vector<Vec3> flipped;
+  topo.cornerNormals(moved, 0.5f, false, flipped);
+  for (std::size_t k = 0; k < out.size(); ++k) EXPECT_LT(length(out[k] + flipped[k]), 1e-5f);
+  // A point index past the points is refused, not read.
+  EXPECT_FALSE(MeshTopology(std::vector<std::vector<std::int32_t>>{{0, 1, 9}}, 3).valid());
+}
+
+TEST(Geom, TopologyChecks) {
+  auto pts = cubePoints();
+  auto faces = cubeFaces();
+  TopologyIssues closed = MeshTopology(faces, pts.size()).check();
+  EXPECT_TRUE(closed.nonmanifold_edges.empty());
+  EXPECT_TRUE(closed.flipped_faces.empty());
+  EXPECT_TRUE(closed.boundary_loops.empty());
+  // Without its top (face 1: 4 5 6 7) the cube has one hole of 4 points, along the four sides.
+  auto open = faces;
+  open.erase(open.begin() + 1);
+  TopologyIssues hole = MeshTopology(open, pts.size()).check();
+  ASSERT_EQ(hole.boundary_loops.size(), 1u);
+  std::vector<std::uint32_t> loop = hole.boundary_loops[0].points;
+  std::sort(loop.begin(), loop.end());
+  EXPECT_EQ(loop, (std::vector<std::uint32_t>{4, 5, 6, 7}));
+  EXPECT_EQ(hole.boundary_loops[0].faces, (std::vector<std::uint32_t>{1, 2, 3, 4}));  // the sides, renumbered
+  EXPECT_TRUE(hole.flipped_faces.empty());
+  // Face 3 reversed: it disagrees with all four neighbours; the other five agree.
+  auto flipped = faces;
+  std::reverse(flipped[3].begin(), flipped[3].end());
+  TopologyIssues f = MeshTopology(flipped, pts.size()).check();
+  EXPECT_EQ(f.flipped_faces, (std::vector<std::uint32_t>{3}));
+  EXPECT_TRUE(f.boundary_loops.empty());
+  // Three triangles on the edge 0-1.
+  TopologyIssues fan = MeshTopology(std::vector<std::vector<std::int32_t>>{{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}, 5).check();
+  ASSERT_EQ(fan.nonmanifold_edges.size(), 1u);
+  EXPECT_EQ(fan.nonmanifold_edges[0], (std::array<std::uint32_t, 2>{0, 1}));
+  EXPECT_EQ(fan.nonmanifold_faces, (std::vector<std::uint32_t>{0, 1, 2}));
 }
 
 std::unique_ptr<Scene> g_keep;

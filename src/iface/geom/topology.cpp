@@ -1,0 +1,344 @@
+// Mesh connectivity on OpenMesh, built once per topology; crease normals per pose from it
+// (clause 6.23 creaseAngle); topology checks on an edge table.
+#include "iface/geom/topology.h"
+
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+namespace iface {
+
+namespace {
+
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
+
+// Newell's method: the polygon's normal scaled by twice its area (exact for planar polygons,
+// robust for slightly non-planar ones).
+Vec3 newell(std::span<const Vec3> pts, const std::int32_t* face, std::size_t n) {
+  Vec3 nrm;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& a = pts[static_cast<std::size_t>(face[i])];
+    const Vec3& b = pts[static_cast<std::size_t>(face[(i + 1) % n])];
+    nrm.x += (a.y - b.y) * (a.z + b.z);
+    nrm.y += (a.z - b.z) * (a.x + b.x);
+    nrm.z += (a.x - b.x) * (a.y + b.y);
+  }
+  return nrm;
+}
+
+}  // namespace
+
+struct MeshTopology::Impl {
+  std::vector<std::int32_t> corners;
+  std::vector<std::uint32_t> start{0};
+  std::size_t point_count = 0;
+  bool valid = true;
+  std::size_t detached = 0;
+  // The faces around each point (compressed rows, each row sorted and without repeats): what the
+  // per-pose loop needs, read once from OpenMesh's vertex-face circulators.
+  std::vector<std::uint32_t> row;
+  std::vector<std::uint32_t> around;
+
+  std::size_t faceCount() const { return start.size() - 1; }
+
+  void build() {
+    const std::size_t nf = faceCount();
+    for (std::int32_t v : corners)
+      if (v < 0 || static_cast<std::size_t>(v) >= point_count) valid = false;
+    for (std::size_t f = 0; f < nf; ++f)
+      if (start[f + 1] - start[f] < 3) valid = false;
+    if (!valid) return;
+    // OpenMesh reports a face it cannot add ("complex edge") on its error stream; here that is an
+    // expected outcome (the face goes onto copies of its vertices), so the stream stays quiet.
+    static const bool quiet = [] {
+      omerr().disable();
+      return true;
+    }();
+    (void)quiet;
+    PolyMesh mesh;
+    mesh.reserve(point_count, corners.size(), nf);
+    std::vector<std::uint32_t> point_of;  // per OpenMesh vertex: the coordinate it stands for
+    point_of.reserve(point_count);
+    for (std::size_t p = 0; p < point_count; ++p) {
+      mesh.add_vertex(PolyMesh::Point(0, 0, 0));
+      point_of.push_back(static_cast<std::uint32_t>(p));
+    }
+    std::vector<PolyMesh::VertexHandle> vh;
+    for (std::size_t f = 0; f < nf; ++f) {
+      const std::int32_t* face = corners.data() + start[f];
+      const std::size_t n = start[f + 1] - start[f];
+      vh.clear();
+      bool repeats = false;
+      for (std::size_t k = 0; k < n; ++k) {
+        for (std::size_t j = 0; j < k; ++j) repeats = repeats || face[j] == face[k];
+        vh.push_back(PolyMesh::VertexHandle(face[k]));
+      }
+      // Half-edges are counter-clockwise by convention; the winding only matters for the checks,
+      // which do not use this structure, so faces go in as written.
+      PolyMesh::FaceHandle h = repeats ? PolyMesh::FaceHandle() : mesh.add_face(vh);
+      if (!h.is_valid()) {
+        // A face OpenMesh cannot attach (non-manifold edge or vertex, a flipped neighbour, a
+        // repeated corner) goes onto fresh copies of its vertices, as OpenMesh's own importer does;
+        // the copies keep their coordinate, so the face still counts at each of its points.
+        for (std::size_t k = 0; k < n; ++k) {
+          vh[k] = mesh.add_vertex(PolyMesh::Point(0, 0, 0));
+          point_of.push_back(static_cast<std::uint32_t>(face[k]));
+        }
+        h = mesh.add_face(vh);
+        ++detached;
+      }
+    }
+    // Faces around each coordinate: the faces around its vertex and around all its copies.
+    row.assign(point_count + 1, 0);
+    for (auto v : mesh.vertices())
+      for (auto vf = mesh.cvf_iter(v); vf.is_valid(); ++vf) ++row[point_of[static_cast<std::size_t>(v.idx())] + 1];
+    for (std::size_t i = 1; i < row.size(); ++i) row[i] += row[i - 1];
+    around.resize(row.back());
+    std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
+    for (auto v : mesh.vertices()) {
+      std::uint32_t p = point_of[static_cast<std::size_t>(v.idx())];
+      for (auto vf = mesh.cvf_iter(v); vf.is_valid(); ++vf) around[fill[p]++] = static_cast<std::uint32_t>(vf->idx());
+    }
+    // Sorted rows sum in face order (so the result does not depend on OpenMesh's rotation order)
+    // and show a face met twice (through two copies) as neighbours, to be counted once.
+    std::uint32_t out = 0;
+    std::vector<std::uint32_t> new_row(row.size(), 0);
+    for (std::size_t p = 0; p < point_count; ++p) {
+      auto b = around.begin() + row[p], e = around.begin() + row[p + 1];
+      std::sort(b, e);
+      auto last = std::unique(b, e);
+      for (auto it = b; it != last; ++it) around[out++] = *it;
+      new_row[p + 1] = out;
+    }
+    around.resize(out);
+    row = std::move(new_row);
+  }
+};
+
+MeshTopology::MeshTopology() : impl_(std::make_unique<Impl>()) { impl_->valid = false; }
+MeshTopology::~MeshTopology() = default;
+MeshTopology::MeshTopology(MeshTopology&&) noexcept = default;
+MeshTopology& MeshTopology::operator=(MeshTopology&&) noexcept = default;
+
+MeshTopology::MeshTopology(std::span<const std::int32_t> corners, std::span<const std::uint32_t> start,
+                           std::size_t point_count)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->corners.assign(corners.begin(), corners.end());
+  impl_->start.assign(start.begin(), start.end());
+  if (impl_->start.empty() || impl_->start.front() != 0 || impl_->start.back() != corners.size()) {
+    impl_->valid = false;
+    impl_->start = {0};
+    impl_->corners.clear();
+    return;
+  }
+  impl_->point_count = point_count;
+  impl_->build();
+}
+
+MeshTopology::MeshTopology(const std::vector<std::vector<std::int32_t>>& faces, std::size_t point_count)
+    : impl_(std::make_unique<Impl>()) {
+  for (const auto& f : faces) {
+    impl_->corners.insert(impl_->corners.end(), f.begin(), f.end());
+    impl_->start.push_back(static_cast<std::uint32_t>(impl_->corners.size()));
+  }
+  impl_->point_count = point_count;
+  impl_->build();
+}
+
+bool MeshTopology::valid() const { return impl_->valid; }
+std::size_t MeshTopology::pointCount() const { return impl_->point_count; }
+std::size_t MeshTopology::faceCount() const { return impl_->faceCount(); }
+std::size_t MeshTopology::cornerCount() const { return impl_->corners.size(); }
+std::size_t MeshTopology::detachedFaces() const { return impl_->detached; }
+
+void MeshTopology::cornerNormals(std::span<const Vec3> points, float crease_angle, bool ccw,
+                                 std::vector<Vec3>& out) const {
+  const Impl& t = *impl_;
+  const std::size_t nf = t.faceCount();
+  out.resize(t.corners.size());
+  if (!t.valid || points.size() < t.point_count) {
+    std::fill(out.begin(), out.end(), Vec3{0, 0, 1});
+    return;
+  }
+  // Half the Newell vector is the area vector: the weight clause 6.23 leaves open, chosen so a
+  // large face counts more than a sliver next to it.
+  thread_local std::vector<Vec3> face_n, face_u;
+  face_n.resize(nf);
+  face_u.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    face_n[f] = newell(points, t.corners.data() + t.start[f], t.start[f + 1] - t.start[f]) * (ccw ? 0.5f : -0.5f);
+    face_u[f] = normalize(face_n[f]);
+  }
+  const Vec3* fn = face_n.data();
+  const Vec3* fu = face_u.data();
+  const float cos_crease = std::cos(crease_angle);
+  auto corners = [&, fn, fu](std::size_t f_begin, std::size_t f_end) {
+    for (std::size_t f = f_begin; f < f_end; ++f) {
+      for (std::uint32_t c = t.start[f]; c < t.start[f + 1]; ++c) {
+        const std::size_t v = static_cast<std::size_t>(t.corners[c]);
+        Vec3 sum;
+        for (std::uint32_t i = t.row[v]; i < t.row[v + 1]; ++i) {
+          const std::uint32_t g = t.around[i];
+          if (g == f || dot(fu[f], fu[g]) > cos_crease) sum += fn[g];
+        }
+        Vec3 n = normalize(sum);
+        if (length(n) == 0) n = fu[f];
+        if (length(n) == 0) {  // a degenerate face: its neighbours' normal, else +Z
+          Vec3 all;
+          for (std::uint32_t i = t.row[v]; i < t.row[v + 1]; ++i) all += fn[t.around[i]];
+          n = length(all) > 0 ? normalize(all) : Vec3{0, 0, 1};
+        }
+        out[c] = n;
+      }
+    }
+  };
+  // Large meshes take both halves at once (each corner's normal depends only on shared,
+  // read-only data). Unit of the threshold: faces.
+  constexpr std::size_t kParallelFaces = 50000;
+  if (nf >= kParallelFaces && std::thread::hardware_concurrency() > 1) {
+    std::thread second(corners, nf / 2, nf);
+    corners(0, nf / 2);
+    second.join();
+  } else {
+    corners(0, nf);
+  }
+}
+
+TopologyIssues MeshTopology::check() const {
+  const Impl& t = *impl_;
+  TopologyIssues issues;
+  if (!t.valid) return issues;
+  const std::size_t nf = t.faceCount();
+  // One record per polygon side: the undirected edge, the face, and whether the face walks it
+  // from the smaller point to the larger.
+  struct Side {
+    std::uint64_t key;
+    std::uint32_t face;
+    std::uint32_t from;
+    bool forward;
+  };
+  std::vector<Side> sides;
+  sides.reserve(t.corners.size());
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::uint32_t b = t.start[f], n = t.start[f + 1] - b;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      auto a = static_cast<std::uint32_t>(t.corners[b + k]), c = static_cast<std::uint32_t>(t.corners[b + (k + 1) % n]);
+      if (a == c) continue;  // a repeated corner makes no edge
+      std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, c)) << 32) | std::max(a, c);
+      sides.push_back({key, static_cast<std::uint32_t>(f), a, a < c});
+    }
+  }
+  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+    return x.key != y.key ? x.key < y.key : x.face < y.face;
+  });
+  // Face adjacency through two-face edges: `flip` when both faces walk the edge the same way.
+  struct Link {
+    std::uint32_t other;
+    bool flip;
+  };
+  std::vector<std::vector<Link>> links(nf);
+  std::vector<char> on_bad_edge(nf, 0);
+  struct Half {
+    std::uint32_t from, to, face;
+  };
+  std::vector<Half> border;
+  for (std::size_t i = 0; i < sides.size();) {
+    std::size_t j = i;
+    while (j < sides.size() && sides[j].key == sides[i].key) ++j;
+    const std::size_t n = j - i;
+    if (n == 1) {
+      // The border runs the other way round from the face (so that loops go round the hole).
+      const Side& s = sides[i];
+      std::uint32_t a = static_cast<std::uint32_t>(s.key >> 32), c = static_cast<std::uint32_t>(s.key & 0xffffffffu);
+      std::uint32_t to = s.from == a ? a : c, from = s.from == a ? c : a;
+      border.push_back({from, to, s.face});
+    } else if (n == 2) {
+      const Side& x = sides[i];
+      const Side& y = sides[i + 1];
+      if (x.face != y.face) {
+        links[x.face].push_back({y.face, x.forward == y.forward});
+        links[y.face].push_back({x.face, x.forward == y.forward});
+      }
+    } else {
+      issues.nonmanifold_edges.push_back({static_cast<std::uint32_t>(sides[i].key >> 32),
+                                          static_cast<std::uint32_t>(sides[i].key & 0xffffffffu)});
+      for (std::size_t k = i; k < j; ++k) on_bad_edge[sides[k].face] = 1;
+    }
+    i = j;
+  }
+  for (std::size_t f = 0; f < nf; ++f)
+    if (on_bad_edge[f]) issues.nonmanifold_faces.push_back(static_cast<std::uint32_t>(f));
+
+  // Orientation classes per connected piece (breadth first over two-face edges): a face's class
+  // differs from its neighbour's across an edge both walk the same way.
+  std::vector<int> cls(nf, -1);
+  std::vector<std::uint32_t> queue, piece;
+  for (std::size_t s = 0; s < nf; ++s) {
+    if (cls[s] >= 0) continue;
+    piece.clear();
+    queue.assign(1, static_cast<std::uint32_t>(s));
+    cls[s] = 0;
+    std::size_t ones = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      std::uint32_t f = queue[q];
+      piece.push_back(f);
+      ones += static_cast<std::size_t>(cls[f]);
+      for (const Link& l : links[f])
+        if (cls[l.other] < 0) {
+          cls[l.other] = cls[f] ^ (l.flip ? 1 : 0);
+          queue.push_back(l.other);
+        }
+    }
+    // The minority is the flipped one; on a tie, the class without the piece's first face.
+    const int flipped = 2 * ones <= piece.size() ? 1 : 0;
+    for (std::uint32_t f : piece)
+      if (cls[f] == flipped) issues.flipped_faces.push_back(f);
+  }
+  std::sort(issues.flipped_faces.begin(), issues.flipped_faces.end());
+
+  // Boundary loops: follow border half-edges from point to point.
+  std::sort(border.begin(), border.end(), [](const Half& x, const Half& y) { return x.from < y.from; });
+  std::vector<char> used(border.size(), 0);
+  auto next = [&](std::uint32_t from) -> std::size_t {
+    auto it = std::lower_bound(border.begin(), border.end(), from, [](const Half& h, std::uint32_t v) { return h.from < v; });
+    for (; it != border.end() && it->from == from; ++it) {
+      std::size_t k = static_cast<std::size_t>(it - border.begin());
+      if (!used[k]) return k;
+    }
+    return border.size();
+  };
+  for (std::size_t s = 0; s < border.size(); ++s) {
+    if (used[s]) continue;
+    TopologyIssues::Loop loop;
+    std::size_t k = s;
+    while (k < border.size()) {
+      used[k] = 1;
+      loop.points.push_back(border[k].from);
+      loop.faces.push_back(border[k].face);
+      if (border[k].to == border[s].from) {
+        loop.closed = true;
+        break;
+      }
+      k = next(border[k].to);
+    }
+    std::sort(loop.faces.begin(), loop.faces.end());
+    loop.faces.erase(std::unique(loop.faces.begin(), loop.faces.end()), loop.faces.end());
+    issues.boundary_loops.push_back(std::move(loop));
+  }
+  return issues;
+}
+
+void flatCornerNormals(std::span<const Vec3> points, std::span<const std::int32_t> corners,
+                       std::span<const std::uint32_t> start, bool ccw, std::vector<Vec3>& out) {
+  out.resize(corners.size());
+  for (std::size_t f = 0; f + 1 < start.size(); ++f) {
+    Vec3 n = normalize(newell(points, corners.data() + start[f], start[f + 1] - start[f]) * (ccw ? 1.0f : -1.0f));
+    if (length(n) == 0) n = {0, 0, 1};
+    for (std::uint32_t c = start[f]; c < start[f + 1]; ++c) out[c] = n;
+  }
+}
+
+}  // namespace iface

@@ -1,0 +1,79 @@
+// The connectivity of one polygon mesh, built once on OpenMesh's half-edge structure and reused for
+// every pose: crease-angle normals (clause 6.23 IndexedFaceSet creaseAngle) computed from it, and
+// the topology checks of `iface extract` (non-manifold edges, inconsistent winding, holes).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "iface/base/math.h"
+
+namespace iface {
+
+// What is wrong (or noteworthy) with a mesh's connectivity. Faces are numbered in the order they
+// were given (splitFaces order for an IndexedFaceSet); points are coordinate indices.
+struct TopologyIssues {
+  // Edges used by more than two faces (point pairs, smaller index first), and those faces.
+  std::vector<std::array<std::uint32_t, 2>> nonmanifold_edges;
+  std::vector<std::uint32_t> nonmanifold_faces;
+  // Faces whose winding disagrees with their neighbours' (an edge walked the same way by both of
+  // its faces). Per connected piece, the smaller of the two orientation classes is reported.
+  std::vector<std::uint32_t> flipped_faces;
+  // Boundary loops (holes and open borders): the points around each loop, in order, and the faces
+  // along it. A border that runs into a non-manifold edge or point may not close (closed false).
+  struct Loop {
+    std::vector<std::uint32_t> points;
+    std::vector<std::uint32_t> faces;
+    bool closed = false;
+  };
+  std::vector<Loop> boundary_loops;
+};
+
+class MeshTopology {
+ public:
+  MeshTopology();
+  ~MeshTopology();
+  MeshTopology(MeshTopology&&) noexcept;
+  MeshTopology& operator=(MeshTopology&&) noexcept;
+
+  // Polygons stored flat: face f has the points corners[start[f] .. start[f+1]) (start has one
+  // entry more than there are faces and begins at 0). Every index must be below point_count and
+  // every face must have at least 3 corners (the caller drops the others; valid() says whether
+  // the input was usable).
+  MeshTopology(std::span<const std::int32_t> corners, std::span<const std::uint32_t> start, std::size_t point_count);
+  // The same from a list of polygons (splitFaces of a coordIndex).
+  MeshTopology(const std::vector<std::vector<std::int32_t>>& faces, std::size_t point_count);
+
+  bool valid() const;
+  std::size_t pointCount() const;
+  std::size_t faceCount() const;
+  std::size_t cornerCount() const;
+  // Faces OpenMesh could only hold on vertex copies (non-manifold or inconsistently wound), as a
+  // count: they still get correct normals (their corners gather the faces of every copy).
+  std::size_t detachedFaces() const;
+
+  // Clause 6.23 creaseAngle: one normal per corner, in face order. A corner of face f at point v
+  // averages, weighted by area, the normals of the faces around v whose angle to f is below the
+  // crease angle (radians); a face touching v twice counts once. ccw FALSE flips every normal.
+  // A degenerate face takes its neighbours' normal at that point, else +Z. `points` must have
+  // pointCount() entries. Allocates only when `out` is smaller than cornerCount().
+  void cornerNormals(std::span<const Vec3> points, float crease_angle, bool ccw, std::vector<Vec3>& out) const;
+
+  // Connectivity problems (an edge table over the faces as given: OpenMesh refuses exactly the
+  // faces these checks must name, so they do not run on its half-edges).
+  TopologyIssues check() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One normal per corner with no smoothing (normalPerVertex FALSE, or creaseAngle 0 without
+// adjacency): each face's unit Newell normal, flipped for ccw FALSE; +Z for a degenerate face.
+void flatCornerNormals(std::span<const Vec3> points, std::span<const std::int32_t> corners,
+                       std::span<const std::uint32_t> start, bool ccw, std::vector<Vec3>& out);
+
+}  // namespace iface
