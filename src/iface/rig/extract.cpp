@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "exporters/vrml/writer.h"
+#include "iface/geom/topology.h"
 #include "iface/rig/keys.h"
 #include "iface/rig/rig.h"
 #include "iface/scene/expand.h"
@@ -28,6 +29,93 @@ float diagonalOf(const std::vector<Vec3>& pts) {
       hi[a] = std::max(hi[a], p[a]);
     }
   return length(hi - lo);
+}
+
+// Faces named by number (from 0, in coordIndex order) and where each starts in coordIndex; at
+// most this many are listed, then how many more. Unit: faces.
+constexpr std::size_t kFacesNamed = 8;
+// The longest boundary loop reported as a hole: two missing quads side by side leave 6 edges.
+// Unit: edges.
+constexpr std::size_t kHoleEdges = 6;
+
+std::string faceList(const std::vector<std::uint32_t>& faces, const std::vector<std::uint32_t>& face_pos) {
+  std::string o;
+  for (std::size_t i = 0; i < faces.size() && i < kFacesNamed; ++i) {
+    if (i) o += ", ";
+    o += std::to_string(faces[i]) + " (coordIndex[" + std::to_string(face_pos[faces[i]]) + "])";
+  }
+  if (faces.size() > kFacesNamed) o += " and " + std::to_string(faces.size() - kFacesNamed) + " more";
+  return o;
+}
+
+// Connectivity checks of the canonical face's IndexedFaceSets (clause 6.23): what makes normals,
+// culling or subdivision go wrong, as warnings naming the mesh and the faces.
+void checkTopology(const NodeKeys& keys, DiagnosticSink& sink) {
+  for (const auto& [key, n] : keys.ordered) {
+    if (!n->type->builtin || n->type->name != "IndexedFaceSet") continue;
+    const Node* coord = n->child("coord");
+    if (!coord) continue;
+    const std::size_t np = coord->value("point").elementCount();
+    const auto& ci = n->value("coordIndex").ints();
+    std::vector<std::int32_t> corners;
+    std::vector<std::uint32_t> start{0}, face_pos;
+    std::size_t begin = 0;
+    bool in_range = true;
+    for (std::size_t i = 0; i <= ci.size(); ++i) {
+      if (i < ci.size() && ci[i] >= 0) {
+        in_range = in_range && static_cast<std::size_t>(ci[i]) < np;
+        corners.push_back(ci[i]);
+        continue;
+      }
+      if (corners.size() - begin >= 3) {
+        start.push_back(static_cast<std::uint32_t>(corners.size()));
+        face_pos.push_back(static_cast<std::uint32_t>(i - (corners.size() - begin)));
+      } else {
+        corners.resize(begin);
+      }
+      begin = corners.size();
+    }
+    if (!in_range || face_pos.empty()) continue;  // the mesh builder reports bad indices
+    TopologyIssues t = MeshTopology(corners, start, np).check();
+    const std::string what = "IndexedFaceSet '" + key + "'";
+    if (!t.nonmanifold_edges.empty()) {
+      const auto& e = t.nonmanifold_edges.front();
+      sink.warning(n->loc, what + ": " + std::to_string(t.nonmanifold_edges.size()) +
+                               " edge(s) shared by more than two faces (non-manifold; the first joins points " +
+                               std::to_string(e[0]) + " and " + std::to_string(e[1]) +
+                               "): faces " + faceList(t.nonmanifold_faces, face_pos) +
+                               "; normals average across them and `iface refine` cannot subdivide the mesh");
+    }
+    if (!t.flipped_faces.empty())
+      sink.warning(n->loc, what + ": face(s) " + faceList(t.flipped_faces, face_pos) +
+                               " wound against their neighbours (an edge walked the same way by both of its faces); " +
+                               (n->value("solid").asBool() ? "with solid TRUE viewers cull their front sides"
+                                                           : "their normals point the other way"));
+    // Holes: small closed boundary loops in a mesh of more faces than the loop has edges, what a
+    // missing face or two leaves. Longer borders (a neck, a mouth opening, the rim of a lid or mask) are a surface's
+    // open edges by design, and a loop that is the whole outline of a small patch is its edge:
+    // neither is reported (MeshTopology::check() lists them all).
+    std::vector<std::uint32_t> along;
+    std::string sizes;
+    std::size_t holes = 0;
+    for (const auto& l : t.boundary_loops) {
+      if (!l.closed || l.points.size() > kHoleEdges || face_pos.size() <= l.points.size()) continue;
+      along.insert(along.end(), l.faces.begin(), l.faces.end());
+      if (holes < kFacesNamed) sizes += (holes ? ", " : "") + std::to_string(l.points.size());
+      ++holes;
+    }
+    if (holes > 0) {
+      if (holes > kFacesNamed) sizes += ", ...";
+      std::sort(along.begin(), along.end());
+      along.erase(std::unique(along.begin(), along.end()), along.end());
+      // solid TRUE declares a closed surface (clause 6.23): back faces may be culled, so the
+      // inside shows missing through the hole.
+      sink.warning(n->loc, what + ": " + std::to_string(holes) + " hole(s) (boundary loops of " + sizes +
+                               " edges, as missing faces leave) along faces " + faceList(along, face_pos) +
+                               (n->value("solid").asBool() ? "; with solid TRUE viewers may cull the inside that shows through"
+                                                           : ""));
+    }
+  }
 }
 
 bool isIndexField(const std::string& name) {
@@ -63,6 +151,7 @@ class RigBuilder {
     rig_->tolerance_ = opts_.tolerance;
     rig_->names_ = names;
     canon_keys_ = computeNodeKeys(*canonical);
+    if (opts_.check_topology) checkTopology(canon_keys_, sink_);
     collectMeshesAndTransforms();
     std::size_t errors_before = sink_.errorCount();
     for (std::size_t i = 0; i < exprs.size(); ++i) {

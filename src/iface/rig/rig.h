@@ -79,6 +79,9 @@ struct ExtractOptions {
   // A point "moved" when it moved more than this fraction of its mesh's bounding-box diagonal.
   // Unit: fraction of the diagonal (1e-6 = one millionth).
   double tolerance = 1e-6;
+  // Warn about the canonical face's non-manifold edges, inconsistently wound faces and holes
+  // (docs/rig.md, topology checks).
+  bool check_topology = true;
 };
 
 class FaceRig {
