@@ -8,6 +8,7 @@ int runInfo(int argc, char** argv);
 int runExtract(int argc, char** argv);
 int runRig(int argc, char** argv);
 int runPose(int argc, char** argv);
+int runRefine(int argc, char** argv);
 int runImportTri(int argc, char** argv);
 int runWeights(int argc, char** argv);
 int runLive(int argc, char** argv);

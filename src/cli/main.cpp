@@ -22,6 +22,7 @@ const Verb kVerbs[] = {
     {"info", iface::cli::runInfo, "count nodes, DEF/USE, PROTOs, ROUTEs, points and faces"},
     {"extract", iface::cli::runExtract, "build a face rig from a canonical face and expression faces"},
     {"rig", iface::cli::runRig, "describe a rig (rig info RIG --json)"},
+    {"refine", iface::cli::runRefine, "subdivide a rig's face (Loop or Catmull-Clark), expressions carried through"},
     {"pose", iface::cli::runPose, "write the face in one pose (weights per expression)"},
     {"import-tri", iface::cli::runImportTri, "FaceGen TRI head to a canonical face and one file per morph"},
     {"weights", iface::cli::runWeights, "the composited weight timeline of a scene script (CSV or JSON)"},

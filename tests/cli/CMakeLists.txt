@@ -8,3 +8,9 @@ iface_add_gtest(anim_cli_test
   SOURCES anim_cli_test.cpp
   DEPS iface_base LABELS cli)
 add_dependencies(anim_cli_test iface)
+
+# `iface refine` on the sample head: counts, expressions through the subdivision, render and bake.
+iface_add_gtest(refine_cli_test
+  SOURCES refine_cli_test.cpp
+  DEPS iface_rig iface_render LABELS cli)
+add_dependencies(refine_cli_test iface sample_head)

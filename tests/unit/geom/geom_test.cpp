@@ -10,6 +10,7 @@
 
 #include "iface/geom/flatten.h"
 #include "iface/geom/mesh.h"
+#include "iface/geom/subdivide.h"
 #include "iface/geom/topology.h"
 #include "unit/vrml97/helpers.h"
 
@@ -186,6 +187,86 @@ TEST(Geom, TopologyChecks) {
   ASSERT_EQ(fan.nonmanifold_edges.size(), 1u);
   EXPECT_EQ(fan.nonmanifold_edges[0], (std::array<std::uint32_t, 2>{0, 1}));
   EXPECT_EQ(fan.nonmanifold_faces, (std::vector<std::uint32_t>{0, 1, 2}));
+}
+
+// Points of a refined mesh near `p` (within 1e-5).
+bool hasPoint(const std::vector<Vec3>& pts, Vec3 p) {
+  for (const Vec3& q : pts)
+    if (length(q - p) < 1e-5f) return true;
+  return false;
+}
+
+TEST(Geom, LoopSubdivisionByHand) {
+  // The octahedron: V = 6, E = 12, F = 8. One Loop step: V + E = 18 points, 4F = 32 triangles;
+  // a second: 18 + (2E + 3F = 48) = 66 points, 128 triangles.
+  std::vector<Vec3> pts = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<std::vector<std::int32_t>> faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                                                  {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  std::vector<std::int32_t> corners;
+  std::vector<std::uint32_t> start{0};
+  for (const auto& f : faces) {
+    corners.insert(corners.end(), f.begin(), f.end());
+    start.push_back(static_cast<std::uint32_t>(corners.size()));
+  }
+  Subdivision one;
+  std::string err;
+  ASSERT_TRUE(one.build(corners, start, pts, true, SubdivisionScheme::kLoop, 1, &err)) << err;
+  EXPECT_EQ(one.topology().point_count, 18u);
+  EXPECT_EQ(one.topology().start.size() - 1, 32u);
+  std::vector<Vec3> r = one.apply(pts);
+  ASSERT_EQ(r.size(), 18u);
+  // Loop (1987), valence 4: alpha = 5/8 - (3/8 + cos(2 pi / 4) / 4)^2 = 31/64; the four
+  // neighbours of (1,0,0) sum to 0, so it moves to (1 - 31/64, 0, 0) = (33/64, 0, 0).
+  EXPECT_LT(length(r[0] - Vec3(33.0f / 64, 0, 0)), 1e-6f);
+  // Edge (1,0,0)-(0,1,0): 3/8 of each end plus 1/8 of the opposite points (0,0,+-1).
+  EXPECT_TRUE(hasPoint(r, {0.375f, 0.375f, 0}));
+  // Each corner's attribute weights are over its root triangle and sum to 1.
+  const SubdividedTopology& t = one.topology();
+  for (std::size_t c = 0; c < t.corners.size(); ++c) {
+    float sum = 0;
+    for (int k = 0; k < 3; ++k) sum += t.weights[t.weight_start[c] + static_cast<std::size_t>(k)];
+    EXPECT_NEAR(sum, 1.0f, 1e-6f);
+  }
+  Subdivision two;
+  ASSERT_TRUE(two.build(corners, start, pts, true, SubdivisionScheme::kLoop, 2, &err)) << err;
+  EXPECT_EQ(two.topology().point_count, 66u);
+  EXPECT_EQ(two.topology().start.size() - 1, 128u);
+}
+
+TEST(Geom, CatmullClarkByHand) {
+  // The unit cube: V = 8, E = 12, F = 6 (24 corners). One step: V + E + F = 26 points, 24 quads;
+  // a second: 26 + (2E + C = 48) + 24 = 98 points, 96 quads.
+  auto pts = cubePoints();
+  std::vector<std::int32_t> corners;
+  std::vector<std::uint32_t> start{0};
+  for (const auto& f : cubeFaces()) {
+    corners.insert(corners.end(), f.begin(), f.end());
+    start.push_back(static_cast<std::uint32_t>(corners.size()));
+  }
+  Subdivision one;
+  std::string err;
+  ASSERT_TRUE(one.build(corners, start, pts, true, SubdivisionScheme::kCatmullClark, 1, &err)) << err;
+  EXPECT_EQ(one.topology().point_count, 26u);
+  EXPECT_EQ(one.topology().start.size() - 1, 24u);
+  std::vector<Vec3> r = one.apply(pts);
+  // Catmull-Clark (1978) at the corner (0,0,0), valence 3: (F + 2R + (n - 3) P) / n with F the
+  // mean of the face points (1/3, 1/3, 1/3) and R the mean of the edge midpoints (1/6, 1/6, 1/6):
+  // (2/9, 2/9, 2/9).
+  EXPECT_LT(length(r[0] - Vec3(2.0f / 9, 2.0f / 9, 2.0f / 9)), 1e-6f);
+  // The edge (0,0,0)-(1,0,0): the mean of its ends and its two face points (0.5,0,0.5), (0.5,0.5,0).
+  EXPECT_TRUE(hasPoint(r, {0.5f, 0.125f, 0.125f}));
+  EXPECT_TRUE(hasPoint(r, {0.5f, 0.5f, 0}));  // a face point: the centroid of face 0
+  Subdivision two;
+  ASSERT_TRUE(two.build(corners, start, pts, true, SubdivisionScheme::kCatmullClark, 2, &err)) << err;
+  EXPECT_EQ(two.topology().point_count, 98u);
+  EXPECT_EQ(two.topology().start.size() - 1, 96u);
+  // A non-manifold fan is refused with the face named.
+  Subdivision bad;
+  std::vector<Vec3> p5(5);
+  std::vector<std::int32_t> fan = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+  std::vector<std::uint32_t> fs = {0, 3, 6, 9};
+  EXPECT_FALSE(bad.build(fan, fs, p5, true, SubdivisionScheme::kCatmullClark, 1, &err));
+  EXPECT_THAT(err, ::testing::HasSubstr("face 2"));
 }
 
 std::unique_ptr<Scene> g_keep;
