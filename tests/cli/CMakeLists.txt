@@ -14,3 +14,8 @@ iface_add_gtest(lipsync_test
   SOURCES lipsync_test.cpp
   DEPS iface_base nlohmann_json::nlohmann_json LABELS speech TIMEOUT 120)
 add_dependencies(lipsync_test iface)
+# `iface refine` on the sample head: counts, expressions through the subdivision, render and bake.
+iface_add_gtest(refine_cli_test
+  SOURCES refine_cli_test.cpp
+  DEPS iface_rig iface_render LABELS cli)
+add_dependencies(refine_cli_test iface sample_head)
