@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "exporters/gltf/gltf.h"
@@ -19,7 +20,10 @@ namespace iface::gltf_detail {
 struct ShapeRecord {
   const Node* shape = nullptr;
   const Node* geometry = nullptr;  // the IndexedFaceSet (or other geometry)
-  const Node* coord = nullptr;     // its Coordinate (IndexedFaceSet only)
+  const Node* coord = nullptr;     // its Coordinate (IndexedFaceSet, IndexedLineSet, PointSet)
+  // IndexedLineSet and PointSet: the primitive's vertices are the Coordinate's points in order
+  // (tri is empty), so a morph target is the point deltas themselves.
+  bool points_are_vertices = false;
   int mesh = -1;
   std::vector<int> nodes;          // glTF nodes instancing the mesh
   TriMesh tri;                     // as exported (the vertex split map is tri.source_coord)
@@ -71,6 +75,10 @@ class Builder {
   std::set<const Route*> converted_routes;
   std::map<const Node*, int> material_of_vrml;  // Material node -> glTF material
 
+  // Inline nodes whose files were read (--inline): by the Inline's position (the expanded view
+  // copies nodes, so pointers do not survive), the scene to export in its place.
+  std::map<std::tuple<FileId, std::uint32_t, std::uint32_t>, const Scene*> inline_scenes;
+
   // Writes the model (binary or embedded .gltf).
   bool finish(std::string& out);
 
@@ -110,6 +118,10 @@ class Builder {
   int exportViewpoint(const Node* n);
   void useExtension(const std::string& name, bool required = false);
 };
+
+// Every ROUTE of a scene: the file's statements and those written inside node bodies (Annex A
+// nodeBodyElement; the 3ds max exporter puts them in its root Transform), in document order.
+std::vector<const Route*> sceneRoutes(const Scene& s);
 
 // Adds a LINEAR sampler and a channel to it driving `path` of `node` (-1: none, for pointer
 // channels); returns the channel's index. Defined in rig_export.cpp.

@@ -31,25 +31,33 @@ Quat q4(const std::array<float, 4>& a) { return Quat::fromAxisAngle(a[0], a[1], 
 
 }  // namespace
 
+std::vector<const Route*> sceneRoutes(const Scene& s) {
+  std::vector<const Route*> out;
+  for (const Statement& st : s.root.statements)
+    if (st.kind == Statement::Kind::kRoute) out.push_back(st.route);
+  forEachNode(s.root, false, [&](Node* n) {
+    for (const auto& [at, st] : n->inner)
+      if (st.kind == Statement::Kind::kRoute) out.push_back(st.route);
+  });
+  return out;
+}
+
 // What the scene's routes animate, found before the nodes are exported (so that the nodes that
 // are converted are not reported as lost).
 void Builder::analyseAnimation(const Scene& s) {
+  const std::vector<const Route*> routes = sceneRoutes(s);
   std::map<const Node*, std::vector<const Route*>> from;  // routes by source node
-  for (const Statement& st : s.root.statements)
-    if (st.kind == Statement::Kind::kRoute && st.route->from && st.route->to) from[st.route->from].push_back(st.route);
+  for (const Route* r : routes)
+    if (r->from && r->to) from[r->from].push_back(r);
   std::set<const Node*> sensor_started, script_driven;
-  for (const Statement& st : s.root.statements) {
-    if (st.kind != Statement::Kind::kRoute) continue;
-    const Route* r = st.route;
+  for (const Route* r : routes) {
     if (!r->from || !r->to) continue;
     if (isTimeSensor(r->to) && (r->to_event == "set_startTime" || r->to_event == "startTime" ||
                                 r->to_event == "set_stopTime" || r->to_event == "set_enabled"))
       sensor_started.insert(r->to);
     if (isInterpolator(r->to) && (r->to_event == "set_fraction") && !isTimeSensor(r->from)) script_driven.insert(r->to);
   }
-  for (const Statement& st : s.root.statements) {
-    if (st.kind != Statement::Kind::kRoute) continue;
-    const Route* r = st.route;
+  for (const Route* r : routes) {
     if (!r->from || !r->to || !isTimeSensor(r->from) || !isInterpolator(r->to)) continue;
     if (r->from_event != "fraction_changed" || r->to_event != "set_fraction") continue;
     if (script_driven.count(r->to)) continue;  // also driven by something else: reported below
@@ -265,21 +273,39 @@ void Builder::exportAnimation() {
       const auto& kv = t->interp->value("keyValue").floats();
       const std::size_t np = t->target->value("point").elementCount();
       if (key.empty() || kv.size() != key.size() * np * 3) {
+        // (A key count that divides a different point count was made the base mesh in
+        // sceneToGltf; what is left does not divide at all.)
         sink.warning(t->interp->loc, label(t->interp) + " has " + std::to_string(kv.size() / 3) + " key values for " +
-                                         std::to_string(key.size()) + " keys of " + std::to_string(np) +
-                                         " points: not carried");
+                                         std::to_string(key.size()) + " keys, not a whole number of points per key " +
+                                         "(clause 6.13): not carried");
         continue;
       }
       std::vector<Vec3> base_pts(np);
       const auto& bp = t->target->value("point").floats();
       for (std::size_t i = 0; i < np; ++i) base_pts[i] = Vec3(bp[3 * i], bp[3 * i + 1], bp[3 * i + 2]);
       std::vector<int> morph_nodes;
+      bool used = false;
       for (ShapeRecord& rec : shapes) {
         if (rec.coord != t->target) continue;
+        used = true;
         tinygltf::Primitive& prim = model.meshes[static_cast<std::size_t>(rec.mesh)].primitives[0];
         if (!prim.targets.empty()) continue;  // already given targets
-        std::vector<Vec3> base_n = rec.tri.corner_vertex.empty() ? rec.tri.normals : posedVertexNormals(*rec.geometry, rec.tri, base_pts);
         tinygltf::Value::Array names;
+        if (rec.points_are_vertices) {
+          // Lines and points: the vertices are the points, and there are no normals to move.
+          for (std::size_t k = 0; k < key.size(); ++k) {
+            std::vector<Vec3> dpos(np);
+            for (std::size_t i = 0; i < np; ++i)
+              dpos[i] = Vec3(kv[(k * np + i) * 3], kv[(k * np + i) * 3 + 1], kv[(k * np + i) * 3 + 2]) - base_pts[i];
+            std::map<std::string, int> target;
+            target["POSITION"] = vec3Accessor(dpos, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+            prim.targets.push_back(target);
+            names.push_back(tinygltf::Value((t->interp->def_name.empty() ? std::string("key") : t->interp->def_name) +
+                                            "_" + std::to_string(k)));
+            if (report) ++report->morph_targets;
+          }
+        } else {
+        std::vector<Vec3> base_n = rec.tri.corner_vertex.empty() ? rec.tri.normals : posedVertexNormals(*rec.geometry, rec.tri, base_pts);
         for (std::size_t k = 0; k < key.size(); ++k) {
           std::vector<Vec3> pts(np);
           for (std::size_t i = 0; i < np; ++i) pts[i] = Vec3(kv[(k * np + i) * 3], kv[(k * np + i) * 3 + 1], kv[(k * np + i) * 3 + 2]);
@@ -298,6 +324,7 @@ void Builder::exportAnimation() {
                                           std::to_string(k)));
           if (report) ++report->morph_targets;
         }
+        }
         tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(rec.mesh)];
         tinygltf::Value::Object ex;
         ex["targetNames"] = tinygltf::Value(names);
@@ -305,7 +332,16 @@ void Builder::exportAnimation() {
         mesh.weights.assign(key.size(), 0.0);
         morph_nodes.insert(morph_nodes.end(), rec.nodes.begin(), rec.nodes.end());
       }
-      if (morph_nodes.empty()) continue;
+      if (morph_nodes.empty()) {
+        if (used) {
+          sink.warning(t->interp->loc, label(t->interp) + " drives a Coordinate another CoordinateInterpolator already "
+                                       "animates: not carried");
+          continue;
+        }
+        sink.warning(t->interp->loc, label(t->interp) + " drives a Coordinate that no exported IndexedFaceSet, "
+                                     "IndexedLineSet or PointSet uses: not carried");
+        continue;
+      }
       // At key k the weights are 1 on target k and 0 elsewhere; LINEAR between two keys mixes the
       // two key shapes exactly as the VRML interpolation does.
       std::vector<float> times = timesOf(t->interp), w(key.size() * key.size(), 0.0f);

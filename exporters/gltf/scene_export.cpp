@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -381,9 +383,13 @@ int Builder::exportShape(const Node* shape) {
   if (t == "IndexedLineSet") {
     if (!addLines(prim, *g)) return -1;
     has_colors = prim.attributes.count("COLOR_0") != 0;
+    rec.coord = g->child("coord");
+    rec.points_are_vertices = true;
   } else if (t == "PointSet") {
     if (!addPoints(prim, *g)) return -1;
     has_colors = prim.attributes.count("COLOR_0") != 0;
+    rec.coord = g->child("coord");
+    rec.points_are_vertices = true;
   } else if (t == "Text") {
     warnNotCarried(g, "glTF has no text; convert the text to geometry first");
     return -1;
@@ -600,8 +606,28 @@ int Builder::exportNode(const Node* n, int depth) {
   if (t == "Viewpoint") return exportViewpoint(n);
   if (t == "WorldInfo") return -1;  // carried into asset.extras
   if (t == "Inline") {
-    warnNotCarried(n, "Inline files are not read for conversion (read them with --inline)");
-    return -1;
+    auto sub = inline_scenes.find({n->loc.file, n->loc.line, n->loc.col});
+    if (sub == inline_scenes.end()) {
+      warnNotCarried(n, "its file was not read (read Inline files with --inline)");
+      return -1;
+    }
+    // The inlined file's root nodes become this node's children (clause 6.25: an Inline is a
+    // Group of the file's nodes); its textures are found relative to its own folder.
+    const Scene& s = *sub->second;
+    std::string saved_base = base_dir;
+    fs::path sp(fileName(s.file));
+    base_dir = sp.has_parent_path() ? sp.parent_path().string() : ".";
+    tinygltf::Node node;
+    node.name = n->def_name.empty() ? sp.stem().string() : n->def_name;
+    std::vector<int> kids;
+    for (const Node* r : s.root.rootNodes()) {
+      int k = exportNode(r, depth + 1);
+      if (k >= 0) kids.push_back(k);
+    }
+    base_dir = saved_base;
+    node.children = kids;
+    model.nodes.push_back(node);
+    return static_cast<int>(model.nodes.size() - 1);
   }
   // TimeSensors and interpolators whose animation is converted are carried as animations.
   if (animated_nodes.count(n)) return -1;
@@ -735,25 +761,99 @@ bool Builder::finish(std::string& out) {
 
 namespace iface {
 
+namespace {
+
+bool hasProtoInstances(const Scene& s) {
+  bool any = false;
+  forEachNode(s.root, false, [&](Node* n) { any = any || n->isProtoInstance(); });
+  return any;
+}
+
+// A CoordinateInterpolator -> Coordinate.point route whose key values hold a whole number of
+// points per key, but not the Coordinate's number (legal: the interpolator replaces the points,
+// clause 6.13; a placeholder Coordinate is common in exported morph heads).
+struct CoordReplacement {
+  const Route* route;
+  std::size_t points;  // per key
+};
+std::vector<CoordReplacement> coordReplacements(const Scene& s) {
+  std::vector<CoordReplacement> out;
+  std::set<const Route*> seen;
+  for (const Route* r : gltf_detail::sceneRoutes(s)) {
+    if (!r->from || !r->to || !r->from->type->builtin || !r->to->type->builtin) continue;
+    if (r->from->type->name != "CoordinateInterpolator" || r->to->type->name != "Coordinate") continue;
+    if (r->to_event != "point" && r->to_event != "set_point") continue;
+    if (r->from_event != "value_changed" && r->from_event != "value") continue;
+    const std::size_t keys = r->from->value("key").floats().size();
+    const std::size_t values = r->from->value("keyValue").floats().size();
+    if (keys == 0 || values % (3 * keys) != 0) continue;
+    const std::size_t per_key = values / (3 * keys);
+    if (per_key != r->to->value("point").elementCount() && per_key > 0) out.push_back({r, per_key});
+  }
+  return out;
+}
+
+}  // namespace
+
 bool sceneToGltf(const Scene& scene, const GltfOptions& opts, std::string& out, GltfReport* report,
                  DiagnosticSink& sink) {
-  // The expanded view copies the scene: only worth it when there are PROTOs to expand.
-  bool has_protos = false;
-  forEachNode(scene.root, false, [&](Node* n) { has_protos = has_protos || n->isProtoInstance(); });
-  std::unique_ptr<Scene> expanded_copy = has_protos ? expandPrototypes(scene, sink) : nullptr;
-  const Scene& expanded = has_protos ? *expanded_copy : scene;
+  // The expanded view copies the scene: only worth it when there are PROTOs to expand, or when
+  // a Coordinate's points must be replaced by its interpolator's first key (below).
+  bool has_protos = hasProtoInstances(scene);
+  bool replace_points = !coordReplacements(scene).empty();
+  std::unique_ptr<Scene> expanded_copy = has_protos || replace_points ? expandPrototypes(scene, sink) : nullptr;
+  const Scene& expanded = expanded_copy ? *expanded_copy : scene;
+  if (replace_points) {
+    for (const CoordReplacement& c : coordReplacements(expanded)) {
+      Node* coord = c.route->to;
+      const Node* interp = c.route->from;
+      std::size_t had = coord->value("point").elementCount();
+      const auto& kv = interp->value("keyValue").floats();
+      std::vector<float> first(kv.begin(), kv.begin() + static_cast<std::ptrdiff_t>(3 * c.points));
+      coord->set("point", FieldValue::ofFloats(FieldType::MFVec3f, std::move(first)));
+      std::string label = "CoordinateInterpolator" + (interp->def_name.empty() ? "" : " '" + interp->def_name + "'");
+      sink.note(interp->loc, label + " replaces the " + std::to_string(had) + " points of its Coordinate with " +
+                                 std::to_string(c.points) + " per key: its first key is the base mesh");
+    }
+  }
   gltf_detail::Builder b(opts, sink, report);
+  // Inline files read by the parser (--inline), each as its own expanded view, found by the
+  // Inline's position. Their animations are converted like the main file's.
+  std::vector<std::unique_ptr<Scene>> inline_views;
+  std::vector<const Scene*> inline_list;
+  std::map<const Scene*, const Scene*> view_of;
+  std::function<void(const Scene&)> gather = [&](const Scene& s) {
+    for (const auto& [inl, sub] : s.inlined) {
+      auto seen = view_of.find(sub);
+      if (seen == view_of.end()) {
+        const Scene* view = sub;
+        if (hasProtoInstances(*sub)) {
+          inline_views.push_back(expandPrototypes(*sub, sink));
+          view = inline_views.back().get();
+        }
+        seen = view_of.emplace(sub, view).first;
+        inline_list.push_back(view);
+        gather(*sub);
+      }
+      b.inline_scenes[{inl->loc.file, inl->loc.line, inl->loc.col}] = seen->second;
+    }
+  };
+  gather(scene);
   b.analyseAnimation(expanded);
+  for (const Scene* s : inline_list) b.analyseAnimation(*s);
   for (const auto& t : b.tracks) b.keep_corner_map = b.keep_corner_map || t.target->type->name == "Coordinate";
   b.exportScene(expanded);
   b.exportAnimation();
-  for (const Statement& st : expanded.root.statements)
-    if (st.kind == Statement::Kind::kRoute && !b.converted_routes.count(st.route)) {
-      const Route& r = *st.route;
-      sink.warning(r.loc, "ROUTE " + r.from_node + "." + r.from_event + " TO " + r.to_node + "." + r.to_event +
-                              " is not carried into glTF (events do not exist there)");
-      if (report) ++report->not_carried["ROUTE"];
-    }
+  std::vector<const Scene*> all = {&expanded};
+  all.insert(all.end(), inline_list.begin(), inline_list.end());
+  for (const Scene* s : all)
+    for (const Route* rp : gltf_detail::sceneRoutes(*s))
+      if (!b.converted_routes.count(rp)) {
+        const Route& r = *rp;
+        sink.warning(r.loc, "ROUTE " + r.from_node + "." + r.from_event + " TO " + r.to_node + "." + r.to_event +
+                                " is not carried into glTF (events do not exist there)");
+        if (report) ++report->not_carried["ROUTE"];
+      }
   return b.finish(out);
 }
 

@@ -1,3 +1,3 @@
 iface_add_library(iface_vrml97
-  SOURCES parser.cpp urls.cpp
-  DEPS iface_scene)
+  SOURCES parser.cpp urls.cpp extensions.cpp
+  DEPS iface_scene iface_vrml1)

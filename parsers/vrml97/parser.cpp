@@ -16,6 +16,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "parsers/vrml1/vrml1.h"
+#include "parsers/vrml97/extensions.h"
 #include "parsers/vrml97/lexer.h"
 #include "parsers/vrml97/urls.h"
 
@@ -142,6 +144,18 @@ class Parser {
 
   void error(const char* at, std::string msg) { sink_.error(loc(at), std::move(msg)); }
   void warning(const char* at, std::string msg) { sink_.warning(loc(at), std::move(msg)); }
+
+  // ---------------------------------------------------------------- lenient reading
+
+  bool lenient() const { return lc_.opts.lenient; }
+
+  // Records what a lenient read skipped (the warning is given by the caller).
+  void dropped(DroppedItem::Kind kind, std::string name, std::string extension, SourceLoc at) {
+    lc_.owner->dropped.push_back({kind, std::move(name), std::move(extension), at});
+  }
+
+  // " (a Cortona extension)" for a known extension, else the spelling suggestion.
+  static std::string extensionNote(const std::string& set) { return set.empty() ? "" : " (" + set + ")"; }
 
   // Skips white space, commas and comments (A.1). Comments are kept for the next statement.
   void skipWs() {
@@ -478,7 +492,7 @@ class Parser {
     if (!ok) return false;
     // Clause 4.4.2: the nodes at the top of a file are children nodes. (A PROTO body's first node
     // may be of any class: it gives the PROTO its type.)
-    if (ctx.file_level) checkClass(n, kClassChild, start, "as a top-level node");
+    if (ctx.file_level && !checkClass(n, kClassChild, start, "as a top-level node")) return false;
     st.kind = Statement::Kind::kNode;
     st.node = n;
     return true;
@@ -611,11 +625,21 @@ class Parser {
     return classOf(first->type, guard + 1);
   }
 
-  void checkClass(const Node* n, std::uint32_t accepts, const char* at, const std::string& where) {
-    if (accepts == kClassAny || !n) return;
+  // Reports a node of the wrong class for where it is written. Returns false when the caller
+  // must leave the node out (lenient reads: the node is skipped with a warning).
+  bool checkClass(const Node* n, std::uint32_t accepts, const char* at, const std::string& where) {
+    if (accepts == kClassAny || !n) return true;
     std::uint32_t c = classOf(n->type);
-    if (c & accepts) return;
-    error(at, typeLabel(n->type) + " node is not allowed " + where + ": expected " + describeNodeClass(accepts));
+    if (c & accepts) return true;
+    std::string msg = typeLabel(n->type) + " node is not allowed " + where + ": expected " + describeNodeClass(accepts);
+    if (!lenient()) {
+      error(at, msg);
+      return true;
+    }
+    warning(at, msg + "; it is left out");
+    dropped(DroppedItem::Kind::kNode, n->type->name, "", loc(at));
+    skipped_nodes_.insert(n);
+    return false;
   }
 
   bool countNode(const char* at) {
@@ -641,10 +665,24 @@ class Parser {
     }
     const NodeType* type = lookupType(type_name, ctx);
     if (!type) {
-      error(type_at, "unknown node type '" + std::string(type_name) + "'" + suggestion(type_name, knownTypeNames(ctx)));
+      std::string set = extensionSetOfNode(type_name);
+      std::string msg = "unknown node type '" + std::string(type_name) + "'" +
+                        (set.empty() ? suggestion(type_name, knownTypeNames(ctx)) : extensionNote(set));
+      if (lenient()) {
+        warning(type_at, msg + ": skipped with its body");
+        dropped(DroppedItem::Kind::kNode, std::string(type_name), set, loc(type_at));
+      } else {
+        error(type_at, msg);
+      }
       *ok = false;
       skipWs();
-      if (p_ < end_ && *p_ == '{') skipUnknownNodeBody(ctx, depth);
+      if (p_ < end_ && *p_ == '{') {
+        // Everything inside is skipped too: DEF names made there stay usable (one error per
+        // mistake), but a ROUTE to them is dropped in lenient reads.
+        ++skipping_;
+        skipUnknownNodeBody(ctx, depth, type_name);
+        --skipping_;
+      }
       return nullptr;
     }
     skipWs();
@@ -661,6 +699,7 @@ class Parser {
     Node* n = scene_.newNode(type);
     n->loc = loc(type_at);
     n->def_name = def_name;
+    if (skipping_ > 0) skipped_nodes_.insert(n);
     // The DEF name is visible inside the node's own body (a ROUTE in the body may name it, a
     // Script may USE itself).
     if (!def_name.empty()) {
@@ -710,15 +749,27 @@ class Parser {
       }
       readId();
       parseFieldEntry(n, id, name_at, ctx, depth);
+      flushDeferred(n);
     }
     open_nodes_.pop_back();
     return n;
   }
 
+  // Statements read inside one of n's field lists (lenient reads) go after that field.
+  void flushDeferred(Node* n) {
+    if (deferred_.empty()) return;
+    std::vector<std::pair<Node*, Statement>> rest;
+    for (auto& [owner, st] : deferred_) {
+      if (owner == n) n->inner.emplace_back(static_cast<std::uint32_t>(n->entries.size()), st);
+      else rest.emplace_back(owner, st);
+    }
+    deferred_.swap(rest);
+  }
+
   // The body of a node of unknown type: its fields are unknown too, but the nodes in their values
   // are parsed, so that each unknown node inside is reported at its own position and DEF names
   // inside stay usable. p_ is at '{'.
-  void skipUnknownNodeBody(ScopeCtx& ctx, int depth) {
+  void skipUnknownNodeBody(ScopeCtx& ctx, int depth, std::string_view type_name) {
     const char* open = p_;
     ++p_;
     for (;;) {
@@ -728,7 +779,7 @@ class Parser {
       }
       skipWs();
       if (atEnd()) {
-        error(open, "'{' is not closed: missing '}' before the end of the file");
+        error(open, "'{' of '" + std::string(type_name) + "' is not closed: missing '}' before the end of the file");
         return;
       }
       if (*p_ == '}') {
@@ -805,13 +856,23 @@ class Parser {
     if (idx < 0) {
       std::vector<std::string_view> names;
       for (std::uint32_t i = 0; i < n->interfaceSize(); ++i) names.push_back(n->decl(i).name);
-      error(name_at, "unknown field '" + std::string(name) + "' in " + typeLabel(n->type) + suggestion(name, names));
+      std::string set = n->type->builtin ? extensionSetOfField(n->type->name, name) : "";
+      std::string msg = "unknown field '" + std::string(name) + "' in " + typeLabel(n->type) +
+                        (set.empty() ? suggestion(name, names) : extensionNote(set));
+      if (lenient()) {
+        warning(name_at, msg + ": skipped with its value");
+        dropped(DroppedItem::Kind::kField, n->type->name + "." + std::string(name), set, loc(name_at));
+      } else {
+        error(name_at, msg);
+      }
       if (is_is) {
         readId();
         skipWs();
         readId();
       } else {
+        ++skipping_;
         discardUnknownValue(ctx, depth);
+        --skipping_;
       }
       return;
     }
@@ -836,10 +897,16 @@ class Parser {
       return;
     }
     e.value = FieldValue(d.type);
+    const std::size_t mark = sink_.diagnostics().size();
     if (parseValue(d, e.value, ctx, depth, n, name_at)) {
       n->entries.push_back(std::move(e));
       return;
     }
+    // Lenient: a value of the wrong type is skipped with its field (the node keeps its default);
+    // a value cut off by the end of the file stays an error.
+    if (lenient() && !sink_.tooManyErrors() &&
+        sink_.demoteErrorsSince(mark, ": the field is skipped", "before the end of the file") > 0)
+      dropped(DroppedItem::Kind::kValue, n->type->name + "." + d.name, "", loc(name_at));
     // The value was cut short by a word. If that word is not a field of this node, it was meant
     // as part of the value (a typo): skip it, so one mistake gives one error.
     skipWs();
@@ -1232,8 +1299,8 @@ class Parser {
         }
         bool ok = true;
         Node* n = parseNodeStatement(ctx, depth + 1, &ok, true);
+        if (n && !checkClass(n, d.accepts, at, "in field '" + d.name + "'" + ownerLabel(owner))) n = nullptr;
         v.nodes().assign(1, n);
-        if (n) checkClass(n, d.accepts, at, "in field '" + d.name + "'" + ownerLabel(owner));
         return n != nullptr;
       }
       case FieldType::MFNode: return parseMFNode(d, v, ctx, depth, owner);
@@ -1464,10 +1531,7 @@ class Parser {
       }
       bool ok = true;
       Node* n = parseNodeStatement(ctx, depth + 1, &ok, true);
-      if (n) {
-        checkClass(n, d.accepts, at, where);
-        out.push_back(n);
-      }
+      if (n && checkClass(n, d.accepts, at, where)) out.push_back(n);
       return ok || n;
     }
     const char* open = p_;
@@ -1492,6 +1556,17 @@ class Parser {
         return false;
       }
       const char* at = p_;
+      if (std::string_view kw = peekId(); kw == "ROUTE" || kw == "PROTO" || kw == "EXTERNPROTO") {
+        // Annex A: ROUTE and PROTO statements go between the fields of a node body, not inside a
+        // field's [ ] list. One message says so (instead of one per word of the statement); the
+        // statement is read, and a lenient read keeps it as if written after the ']'.
+        std::string what = std::string(kw) + " statement inside the [ ] of field '" + d.name + "'" + ownerLabel(owner);
+        if (lenient()) warning(at, what + ": read as if written after the ']'");
+        else error(at, what + ": move it after `]`");
+        Statement st;
+        if (parseStatement(ctx, st, depth + 1) && owner && lenient()) deferred_.emplace_back(owner, st);
+        continue;
+      }
       if (peekId().empty() || peekId() == "NULL") {
         error(p_, "expected a node or ']' in field '" + d.name + "', found " + describeHere());
         skipToken();
@@ -1501,8 +1576,7 @@ class Parser {
       bool ok = true;
       Node* n = parseNodeStatement(ctx, depth + 1, &ok, true);
       if (n) {
-        checkClass(n, d.accepts, at, where);
-        out.push_back(n);
+        if (checkClass(n, d.accepts, at, where)) out.push_back(n);
       } else {
         all_ok = false;
       }
@@ -1858,7 +1932,7 @@ class Parser {
     if (!part(r.to_node, r.to_event, r.to_loc)) return skipRouteRest(), nullptr;
     Route* out = scene_.newRoute();
     *out = r;
-    checkRoute(ctx, out);
+    if (!checkRoute(ctx, out)) return nullptr;
     return out;
   }
 
@@ -1879,18 +1953,42 @@ class Parser {
     return suggestion(name, names);
   }
 
-  void checkRoute(ScopeCtx& ctx, Route* r) {
+  // Checks a ROUTE's ends (clause 4.10). Returns false when a lenient read drops the ROUTE: it
+  // names a node that was skipped, or an event its node does not have (an extension's event).
+  bool checkRoute(ScopeCtx& ctx, Route* r) {
+    const std::string text = "ROUTE " + r->from_node + "." + r->from_event + " TO " + r->to_node + "." + r->to_event;
+    bool drop = false;
+    // A problem that a lenient read answers by dropping the ROUTE; strict reads report `msg`.
+    auto fail = [&](SourceLoc at, const std::string& msg) {
+      if (lenient()) {
+        if (!drop) {
+          sink_.warning(at, msg + "; the ROUTE is dropped");
+          dropped(DroppedItem::Kind::kRoute, text, "", r->loc);
+        }
+        drop = true;
+      } else {
+        sink_.error(at, msg);
+      }
+    };
     auto findNode = [&](const std::string& name, SourceLoc at) -> Node* {
       auto it = ctx.defs.find(name);
-      if (it != ctx.defs.end()) return it->second;
+      if (it != ctx.defs.end()) {
+        if (lenient() && skipped_nodes_.count(it->second)) {
+          fail(at, text + " names '" + name + "', which is inside something skipped");
+          return nullptr;
+        }
+        return it->second;
+      }
       if (!ctx.failed_defs.count(name))
         sink_.error(at, "ROUTE names node '" + name + "', which no DEF before it names" +
                             (ctx.proto ? std::string(" in the body of PROTO ") + ctx.proto->name : std::string()));
+      else if (lenient())
+        fail(at, text + " names '" + name + "', a node that was skipped");
       return nullptr;
     };
     r->from = findNode(r->from_node, r->from_loc);
     r->to = findNode(r->to_node, r->to_loc);
-    if (!r->from || !r->to) return;
+    if (!r->from || !r->to) return !drop;
     int out = r->from->findEventOut(r->from_event);
     SourceLoc fe = r->from_loc, te = r->to_loc;
     if (out < 0) {
@@ -1900,8 +1998,8 @@ class Parser {
                                        ", which sends no events)"
                                  : "";
       if (why.empty()) why = eventSuggestion(r->from, r->from_event, true);
-      sink_.error(fe, typeLabel(r->from->type) + " '" + r->from_node + "' has no eventOut '" + r->from_event + "'" + why);
-      return;
+      fail(fe, typeLabel(r->from->type) + " '" + r->from_node + "' has no eventOut '" + r->from_event + "'" + why);
+      return !drop;
     }
     int in = r->to->findEventIn(r->to_event);
     if (in < 0) {
@@ -1911,15 +2009,16 @@ class Parser {
                                        ", which receives no events)"
                                  : "";
       if (why.empty()) why = eventSuggestion(r->to, r->to_event, false);
-      sink_.error(te, typeLabel(r->to->type) + " '" + r->to_node + "' has no eventIn '" + r->to_event + "'" + why);
-      return;
+      fail(te, typeLabel(r->to->type) + " '" + r->to_node + "' has no eventIn '" + r->to_event + "'" + why);
+      return !drop;
     }
     FieldType a = r->from->decl(static_cast<std::uint32_t>(out)).type;
     FieldType b = r->to->decl(static_cast<std::uint32_t>(in)).type;
     if (a != b)
-      sink_.error(r->loc, "ROUTE connects " + std::string(fieldTypeName(a)) + " eventOut " + r->from_node + "." +
-                              r->from_event + " to " + std::string(fieldTypeName(b)) + " eventIn " + r->to_node + "." +
-                              r->to_event + " (the types must be the same, clause 4.10.2)");
+      fail(r->loc, "ROUTE connects " + std::string(fieldTypeName(a)) + " eventOut " + r->from_node + "." +
+                       r->from_event + " to " + std::string(fieldTypeName(b)) + " eventIn " + r->to_node + "." +
+                       r->to_event + " (the types must be the same, clause 4.10.2)");
+    return !drop;
   }
 
  public:
@@ -2008,6 +2107,9 @@ class Parser {
   vrml97::LineTracker lines_;
   std::string pending_comment_;
   std::vector<Node*> open_nodes_;
+  int skipping_ = 0;                              // > 0 inside something a lenient read skips
+  std::unordered_set<const Node*> skipped_nodes_; // nodes made there (a ROUTE to them is dropped)
+  std::vector<std::pair<Node*, Statement>> deferred_;  // statements read inside a field's [ ] (lenient)
   std::size_t use_count_ = 0;
   bool control_reported_ = false;
 };
@@ -2036,6 +2138,12 @@ std::unique_ptr<Scene> parseVrml(std::string_view text, const std::string& file_
   if (text.size() > std::numeric_limits<std::uint32_t>::max()) {
     sink.error(SourceLoc{internFileName(file_name), 0, 0}, "input is larger than 4 GiB");
     return scene;
+  }
+  if (options.read_vrml1 && isVrml1(text)) {
+    Vrml1Options o1;
+    o1.max_nesting_depth = options.max_nesting_depth;
+    o1.max_nodes = options.max_nodes;
+    return parseVrml1(text, file_name, o1, sink);
   }
   Parser parser(text, file_name, lc, *scene, sink);
   parser.parseFile();

@@ -35,6 +35,17 @@ struct ParseOptions {
   std::size_t max_nodes = 5'000'000;
   // Keep comments (attached to the next node, field, PROTO or ROUTE) for the writer.
   bool keep_comments = true;
+  // Lenient reading, for the verbs that convert or render legacy content: what another browser's
+  // extensions add is skipped with a warning instead of failing the file. A node of unknown type
+  // is skipped with its body (reading resumes after its matching '}'), an unknown field with its
+  // value, a value of the wrong type with its field, a node in a field that does not accept its
+  // class is left out, and a ROUTE that names anything skipped is dropped. Each skip is a warning
+  // at its position (naming the extension set when known) and an entry of Scene::dropped.
+  // Everything else is read as in the strict mode.
+  bool lenient = false;
+  // Read "#VRML V1.0 ascii" files (parsers/vrml1) into the same scene model, for the verbs that
+  // convert, render or upgrade them; off, such a file is an error at 1:1 (as for `check`).
+  bool read_vrml1 = false;
 };
 
 // Parses VRML97 text. `file_name` is used in diagnostics and to resolve relative urls.

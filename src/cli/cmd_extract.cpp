@@ -14,6 +14,7 @@ namespace fs = std::filesystem;
 
 int runExtract(int argc, char** argv) {
   std::vector<OptionSpec> opts = vrmlInputOptions();
+  opts.push_back(strictOption());
   opts.push_back({"--expr", "-e", true, true, "NAME=FILE", "an expression face (NAME defaults to the file's name); repeat, "
                                                           "in BLE order"});
   opts.push_back({"--dir", "", true, false, "DIR", "take DIR/canonical.wrl and every other .wrl in DIR (in the order of "
@@ -29,13 +30,16 @@ int runExtract(int argc, char** argv) {
             "Transform that moved (translation offset, rotation change about its center, scale ratio),\n"
             "and any other numeric field that changed. Meshes and transforms are matched by DEF name, or\n"
             "by their path in the scene where DEF names are missing. The listed order is the order of\n"
-            "the Basic Library of Expressions in the rig. See docs/rig.md.",
+            "the Basic Library of Expressions in the rig. See docs/rig.md.\n"
+            "The faces are read leniently (extension nodes and fields skipped with a warning) unless\n"
+            "--strict is given.",
             opts);
   if (!args.parse(argc, argv)) return kExitUsage;
   if (args.helpRequested()) return kExitOk;
   if (!args.has("--output")) return args.usageError("-o RIG is required");
   ParseOptions po;
   if (!parseOptionsFrom(args, po)) return kExitUsage;
+  lenientFrom(args, true, po);
   ExtractOptions eo;
   if (args.has("--tolerance")) {
     auto t = parseNumber(args.get("--tolerance"));

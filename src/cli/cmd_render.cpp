@@ -105,6 +105,7 @@ int runRender(int argc, char** argv) {
   };
   for (OptionSpec& o : pictureOptions()) opts.push_back(o);
   for (OptionSpec& o : vrmlInputOptions()) opts.push_back(o);
+  opts.push_back(strictOption());
   Args args("render",
             "(RIG [--weights \"w1 w2 ...\" | --set NAME=W ...] | FILE.wrl) -o OUT.png [--size WxH] [--view VIEW]",
             "Draws a preview picture of a VRML97 file, or of a face rig in a pose, with a small\n"
@@ -120,6 +121,8 @@ int runRender(int argc, char** argv) {
             "Viewpoint's direction), left from -X, right from +X, top from +Y (-Z up), three-quarter\n"
             "the front view turned 35 degrees toward +X and raised 15; viewpoint uses the scene's\n"
             "first Viewpoint as written.\n"
+            "VRML input is read leniently (extension nodes and fields skipped with a warning) unless\n"
+            "--strict is given.\n"
             "Exit status: 0 when the picture was written, 1 on an input or output error, 2 on a usage\n"
             "error.",
             opts);
@@ -166,6 +169,7 @@ int runRender(int argc, char** argv) {
       return args.usageError("--weights and --set need a RIG input, not a VRML file");
     ParseOptions po;
     if (!parseOptionsFrom(args, po)) return kExitUsage;
+    lenientFrom(args, true, po);
     owned = loadScene(input, po);
     if (!owned) return kExitError;
     scene = owned.get();

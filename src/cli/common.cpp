@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <map>
 
 #include "iface/base/file_io.h"
 
@@ -30,6 +31,55 @@ bool parseOptionsFrom(const Args& args, ParseOptions& out) {
     out.max_input_bytes = static_cast<std::size_t>(*v);
   }
   return true;
+}
+
+OptionSpec strictOption() {
+  return {"--strict", "", false, false, "", "refuse files with unknown node types or fields, as 'iface check' does "
+                                            "(default: skip them with a warning)"};
+}
+
+OptionSpec lenientOption() {
+  return {"--lenient", "", false, false, "", "skip unknown node types, unknown fields and wrong-typed values with a "
+                                             "warning instead of refusing the file"};
+}
+
+void lenientFrom(const Args& args, bool lenient_by_default, ParseOptions& out) {
+  out.lenient = lenient_by_default ? !args.has("--strict") : args.has("--lenient");
+  // VRML 1.0 files are read by these verbs too (fmt upgrades them); --strict refuses them as
+  // `check` does.
+  out.read_vrml1 = lenient_by_default ? !args.has("--strict") : true;
+}
+
+std::string droppedSummary(const std::vector<DroppedItem>& dropped) {
+  if (dropped.empty()) return "";
+  std::map<std::string, std::size_t> node_types;
+  std::size_t nodes = 0, fields = 0, values = 0, routes = 0;
+  for (const DroppedItem& d : dropped) {
+    switch (d.kind) {
+      case DroppedItem::Kind::kNode:
+        ++nodes;
+        ++node_types[d.name];
+        break;
+      case DroppedItem::Kind::kField: ++fields; break;
+      case DroppedItem::Kind::kValue: ++values; break;
+      case DroppedItem::Kind::kRoute: ++routes; break;
+      case DroppedItem::Kind::kStatement: break;
+    }
+  }
+  auto count = [](std::size_t n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+  };
+  std::string out;
+  auto add = [&](const std::string& part) { out += (out.empty() ? "" : ", ") + part; };
+  if (nodes) {
+    std::string types;
+    for (const auto& [t, c] : node_types) types += (types.empty() ? "" : " ") + t + " x" + std::to_string(c);
+    add(count(nodes, "node", "nodes") + " (" + types + ")");
+  }
+  if (fields) add(count(fields, "unknown field", "unknown fields"));
+  if (values) add(count(values, "wrong-typed value", "wrong-typed values"));
+  if (routes) add(count(routes, "ROUTE", "ROUTEs"));
+  return "skipped: " + out;
 }
 
 void printDiagnostics(const DiagnosticSink& sink, bool quiet_warnings) {

@@ -16,6 +16,17 @@ std::vector<OptionSpec> vrmlInputOptions();
 // Builds ParseOptions from them; returns false (after a usage message) when a value is bad.
 bool parseOptionsFrom(const Args& args, ParseOptions& out);
 
+// --strict, for the verbs that read leniently by default (convert, render, extract): refuse a file
+// with extension nodes or fields as `check` does. --lenient, for fmt: skip them instead.
+OptionSpec strictOption();
+OptionSpec lenientOption();
+// ParseOptions::lenient from --strict / --lenient: lenient unless --strict when
+// `lenient_by_default`, else only with --lenient.
+void lenientFrom(const Args& args, bool lenient_by_default, ParseOptions& out);
+// "skipped: 2 nodes (KbdSensor x2), 1 field, 1 ROUTE" for a lenient read's Scene::dropped; "" when
+// nothing was skipped.
+std::string droppedSummary(const std::vector<DroppedItem>& dropped);
+
 // Prints diagnostics to stderr (warnings only unless quiet).
 void printDiagnostics(const DiagnosticSink& sink, bool quiet_warnings = false);
 

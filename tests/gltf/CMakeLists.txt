@@ -16,3 +16,16 @@ iface_add_gtest(vrml_anim_test
   DEPS iface_rig iface_anim_parsers iface_geom iface_vrml97 nlohmann_json::nlohmann_json
   LABELS gltf TIMEOUT 1800)
 add_dependencies(vrml_anim_test iface sample_head)
+
+# Legacy content shapes through the exporter (ROUTEs in bodies, Inline, CoordinateInterpolator
+# replacing a placeholder, lines), each a hand-written file; values checked by hand.
+iface_add_gtest(gltf_legacy_test
+  SOURCES legacy_test.cpp
+  DEPS iface_gltf iface_tinygltf iface_vrml97 LABELS gltf)
+
+# The corpus's lenient pass: files with extension nodes or fields convert, validator-clean, with a
+# warning per dropped node at the positions the corpus scanner finds.
+iface_add_gtest(lenient_corpus_test
+  SOURCES lenient_corpus_test.cpp
+  DEPS iface_base nlohmann_json::nlohmann_json LABELS gltf TIMEOUT 900)
+add_dependencies(lenient_corpus_test iface)

@@ -57,6 +57,21 @@ std::string formatDiagnostic(const Diagnostic& d) {
   return out;
 }
 
+std::size_t DiagnosticSink::demoteErrorsSince(std::size_t from, const std::string& suffix, std::string_view keep) {
+  std::size_t n = 0;
+  for (std::size_t i = from; i < diags_.size(); ++i) {
+    Diagnostic& d = diags_[i];
+    if (d.severity != Severity::kError) continue;
+    if (!keep.empty() && d.message.find(keep) != std::string::npos) continue;
+    d.severity = Severity::kWarning;
+    d.message += suffix;
+    --errors_;
+    ++warnings_;
+    ++n;
+  }
+  return n;
+}
+
 void DiagnosticSink::report(Severity s, SourceLoc loc, std::string message) {
   if (s == Severity::kError) {
     ++errors_;

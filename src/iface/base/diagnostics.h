@@ -55,6 +55,10 @@ class DiagnosticSink {
   void setErrorLimit(std::size_t n) { error_limit_ = n; }
 
   const std::vector<Diagnostic>& diagnostics() const { return diags_; }
+  // Turns the errors recorded at index `from` of diagnostics() and after into warnings, each
+  // message followed by `suffix`, except those whose message contains `keep` (when non-empty).
+  // Returns how many were turned. For lenient readers that skip what they cannot read.
+  std::size_t demoteErrorsSince(std::size_t from, const std::string& suffix, std::string_view keep = {});
   void clear();
   // Appends everything from another sink (used when a nested file is parsed with its own sink).
   void append(const DiagnosticSink& other);

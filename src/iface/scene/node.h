@@ -161,6 +161,15 @@ struct ProtoDecl {
   const Node* firstBodyNode() const;
 };
 
+// What a lenient read (ParseOptions::lenient) skipped: each item is also a warning at `loc`.
+struct DroppedItem {
+  enum class Kind : std::uint8_t { kNode, kField, kValue, kRoute, kStatement };
+  Kind kind = Kind::kNode;
+  std::string name;       // node type, field name, or "ROUTE A.x TO B.y"
+  std::string extension;  // the extension set the name belongs to, when recognised ("Cortona", ...)
+  SourceLoc loc;
+};
+
 // Owns every node, PROTO declaration and ROUTE of one file (and of the files it pulled in).
 class Scene {
  public:
@@ -184,6 +193,8 @@ class Scene {
   std::vector<std::unique_ptr<Scene>> externals;
   // Inline nodes whose url was loaded: the Inline node and the scene it loaded.
   std::vector<std::pair<const Node*, const Scene*>> inlined;
+  // Lenient reads: everything skipped, in this file and the files it pulled in.
+  std::vector<DroppedItem> dropped;
 
   std::size_t nodeCount() const { return nodes_.size(); }
   const std::deque<Node>& allNodes() const { return nodes_; }

@@ -1,0 +1,115 @@
+// Lenient reading (ParseOptions::lenient): what other browsers' extensions add is skipped with a
+// warning at its position, the rest of the file is read as in strict mode. Expected positions are
+// counted by hand in each snippet.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "exporters/vrml/writer.h"
+#include "unit/vrml97/helpers.h"
+
+namespace iface {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+test::Parsed lenient(const std::string& body) {
+  ParseOptions o;
+  o.lenient = true;
+  return test::parse(std::string(test::kHeader) + body, o);
+}
+
+TEST(Lenient, UnknownNodeSkippedWholeSiblingsSurvive) {
+  auto p = lenient("Group { children [\n"
+                   "  KbdSensor { enabled TRUE keys [ \"a\" \"b\" ] inner Transform { } }\n"
+                   "  Shape { geometry Box { } }\n"
+                   "] }\n");
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  EXPECT_THAT(p.lines(), ElementsAre("3:3: warning: unknown node type 'KbdSensor' (a Cortona extension): skipped with its body"));
+  const Node* g = p.scene->root.rootNodes()[0];
+  ASSERT_EQ(g->value("children").nodes().size(), 1u);
+  EXPECT_EQ(g->value("children").nodes()[0]->type->name, "Shape");
+  ASSERT_EQ(p.scene->dropped.size(), 1u);
+  EXPECT_EQ(p.scene->dropped[0].kind, DroppedItem::Kind::kNode);
+  EXPECT_EQ(p.scene->dropped[0].extension, "a Cortona extension");
+}
+
+TEST(Lenient, NestedUnknownNodesEachWarnedAtTheirPosition) {
+  auto p = lenient("Foo { child Bar { x 1 } other [ Baz { } ] }\nTransform { }\n");
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  std::vector<std::string> at;
+  for (const Diagnostic& d : p.sink.diagnostics()) at.push_back(std::to_string(d.loc.line) + ":" + std::to_string(d.loc.col));
+  EXPECT_THAT(at, ElementsAre("2:1", "2:13", "2:33"));
+  EXPECT_EQ(p.scene->root.rootNodes().size(), 1u);
+}
+
+TEST(Lenient, UnknownFieldSkippedWithItsValue) {
+  auto p = lenient("Transform { normalTexture ImageTexture { url \"n.png\" } bogus [ 1 2 3 ] translation 1 2 3 }\n");
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  ASSERT_EQ(p.sink.warningCount(), 2u) << p.all();
+  EXPECT_THAT(p.lines()[0], HasSubstr("unknown field 'normalTexture' in Transform (a Castle Game Engine extension): skipped"));
+  EXPECT_THAT(p.scene->root.rootNodes()[0]->value("translation").floats(), ElementsAre(1, 2, 3));
+}
+
+TEST(Lenient, WrongTypedValueSkippedWithItsField) {
+  auto p = lenient("Transform { translation 1 2 scale 2 3 4 }\n");
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  ASSERT_EQ(p.sink.warningCount(), 1u);
+  EXPECT_THAT(p.lines()[0], HasSubstr("the field is skipped"));
+  const Node* t = p.scene->root.rootNodes()[0];
+  EXPECT_EQ(t->get("translation"), nullptr);
+  EXPECT_THAT(t->value("scale").floats(), ElementsAre(2, 3, 4));
+  ASSERT_EQ(p.scene->dropped.size(), 1u);
+  EXPECT_EQ(p.scene->dropped[0].kind, DroppedItem::Kind::kValue);
+}
+
+TEST(Lenient, RoutesNamingSkippedNodesAreDropped) {
+  auto p = lenient("DEF K KbdSensor { }\n"
+                   "DEF T Transform { }\n"
+                   "ROUTE K.keyPress TO T.set_translation\n"
+                   "DEF P PlaneSensor { }\n"
+                   "ROUTE P.isOver TO T.set_translation\n");
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  EXPECT_EQ(p.sink.warningCount(), 3u) << p.all();
+  std::size_t routes = 0;
+  for (const Statement& st : p.scene->root.statements) routes += st.kind == Statement::Kind::kRoute;
+  EXPECT_EQ(routes, 0u);
+  EXPECT_EQ(p.scene->dropped.size(), 3u);
+}
+
+TEST(Lenient, StrictReadStillRefuses) {
+  auto p = test::parse(std::string(test::kHeader) + "Group { children [ KbdSensor { } ] }\n");
+  EXPECT_THAT(p.errors(), ElementsAre("2:20: error: unknown node type 'KbdSensor' (a Cortona extension)"));
+  EXPECT_TRUE(p.scene->dropped.empty());
+}
+
+TEST(Lenient, FormattedOutputIsStrictVrml97) {
+  auto p = lenient("Group { children [ Teapot { } Shape { geometry Sphere { solid FALSE } } ] }\n");
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  auto again = test::parse(writeVrml(*p.scene));
+  EXPECT_FALSE(again.sink.hasErrors()) << again.all();
+  EXPECT_EQ(again.scene->nodeCount(), 3u);  // Group, Shape, Sphere
+}
+
+// Bad input: clear errors, no crash, no hang.
+TEST(Lenient, SkippedNodeThatNeverCloses) {
+  auto p = lenient("Group { children [\n  KbdSensor { keys [ \"a\" \n");
+  ASSERT_TRUE(p.sink.hasErrors());
+  EXPECT_THAT(p.all(), HasSubstr("3:13: error: '{' of 'KbdSensor' is not closed"));
+}
+
+TEST(Lenient, DeeplyNestedUnknownNodes) {
+  std::string body;
+  for (int i = 0; i < 100000; ++i) body += "Foo { x ";
+  auto t0 = std::chrono::steady_clock::now();
+  auto p = lenient(body);
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(p.sink.hasErrors());
+  EXPECT_THAT(p.all(), HasSubstr("nesting limit"));
+  EXPECT_LT(seconds, 10.0);  // a guard against a hang, not a speed target
+}
+
+}  // namespace
+}  // namespace iface
