@@ -52,3 +52,8 @@ add_dependencies(render_cli_test iface sample_head)
 iface_add_gtest(vrml_bake_test
   SOURCES bake/vrml_bake_test.cpp
   DEPS iface_vrml_bake iface_vrml97 LABELS rig)
+
+# Legacy input: the lenient VRML97 reader and the VRML 1.0 reader.
+iface_add_gtest(legacy_read_test
+  SOURCES vrml97/lenient_test.cpp vrml1/vrml1_test.cpp
+  DEPS iface_vrml97 iface_vrml_writer iface_geom LABELS parser)
