@@ -8,7 +8,7 @@ iface_add_library(iface_cli_verbs
 
 # The glTF verbs need the glTF exporter (IFACE_WITH_GLTF).
 if(IFACE_WITH_GLTF)
-  target_sources(iface_cli_verbs PRIVATE cmd_convert.cpp)
+  target_sources(iface_cli_verbs PRIVATE cmd_convert.cpp convert_batch.cpp)
   target_link_libraries(iface_cli_verbs PUBLIC iface_gltf)
   target_compile_definitions(iface_cli_verbs PUBLIC IFACE_HAVE_GLTF=1)
 endif()

@@ -1,9 +1,12 @@
 // iface convert IN.wrl -o OUT.glb|OUT.gltf: a VRML97 scene as glTF 2.0.
 #include <cstdio>
+#include <filesystem>
 
 #include "cli/commands.h"
+#include "cli/convert_batch.h"
 #include "cli/common.h"
 #include "cli/gltf_common.h"
+#include "iface/base/file_io.h"
 
 namespace iface::cli {
 
@@ -56,33 +59,147 @@ void printGltfReport(const GltfReport& r, const std::string& out, const std::str
   }
 }
 
+namespace {
+
+std::string jsonText(const std::string& s) {
+  std::string o = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      o += buf;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  return o + "\"";
+}
+
+// The summary a batch run reads back from each file's conversion (--result-json).
+void writeResult(const std::string& path, bool ok, const DiagnosticSink& parse, const DiagnosticSink& exporter,
+                 const Scene* scene, std::size_t bytes) {
+  if (path.empty()) return;
+  std::size_t warnings = parse.warningCount() + exporter.warningCount();
+  std::string first_error;
+  for (const DiagnosticSink* s : {&parse, &exporter})
+    for (const Diagnostic& d : s->diagnostics())
+      if (d.severity == Severity::kError && first_error.empty()) first_error = formatDiagnostic(d);
+  std::string j = "{\"status\": " + jsonText(ok ? "ok" : "failed") + ", \"warnings\": " + std::to_string(warnings) +
+                  ", \"output_bytes\": " + std::to_string(bytes);
+  if (!first_error.empty()) j += ", \"error\": " + jsonText(first_error);
+  j += ", \"dropped\": [";
+  if (scene) {
+    bool first = true;
+    for (const DroppedItem& d : scene->dropped) {
+      static const char* kKinds[] = {"node", "field", "value", "route", "statement"};
+      j += first ? "" : ", ";
+      first = false;
+      j += "{\"kind\": " + jsonText(kKinds[static_cast<int>(d.kind)]) + ", \"name\": " + jsonText(d.name) +
+           ", \"file\": " + jsonText(fileName(d.loc.file)) + ", \"line\": " + std::to_string(d.loc.line) +
+           ", \"col\": " + std::to_string(d.loc.col);
+      if (!d.extension.empty()) j += ", \"extension\": " + jsonText(d.extension);
+      j += "}";
+    }
+  }
+  j += "]}\n";
+  writeFile(path, j);
+}
+
+bool parseShard(const std::string& s, std::size_t& i, std::size_t& n) {
+  std::size_t slash = s.find('/');
+  if (slash == std::string::npos) return false;
+  auto a = parseCount(s.substr(0, slash)), b = parseCount(s.substr(slash + 1));
+  if (!a || !b || *b == 0 || *a >= *b) return false;
+  i = static_cast<std::size_t>(*a);
+  n = static_cast<std::size_t>(*b);
+  return true;
+}
+
+}  // namespace
+
 int runConvert(int argc, char** argv) {
   std::vector<OptionSpec> opts = vrmlInputOptions();
+  opts.push_back(strictOption());
   for (const OptionSpec& o : gltfOutputOptions()) opts.push_back(o);
-  Args args("convert", "IN.wrl -o OUT.glb|OUT.gltf [--draco | --meshopt]",
+  opts.push_back({"--jobs", "-j", true, false, "N", "trees: convert N files at once, each in its own process (default 1)"});
+  opts.push_back({"--shard", "", true, false, "I/N", "trees: convert only slice I of N (0 <= I < N), by a hash of each "
+                                                     "file's path; see docs/batch.md"});
+  opts.push_back({"--report", "", true, false, "FILE", "trees: the JSON-lines report (default OUTDIR/report.jsonl)"});
+  opts.push_back({"--force", "", false, false, "", "trees: convert files whose output is already newer than the input"});
+  opts.push_back({"--result-json", "", true, false, "FILE", "one file: also write a JSON summary of the conversion "
+                                                            "(status, warnings, dropped nodes) to FILE"});
+  Args args("convert", "IN.wrl -o OUT.glb|OUT.gltf [--draco | --meshopt]\n       iface convert DIR... -o OUTDIR [-j N] [--shard I/N]",
             "Converts a VRML97 scene to glTF 2.0: IndexedFaceSet in full (any polygons, creases, colours,\n"
             "texture coordinates), the primitives, lines and points, the Transform hierarchy, DEF names,\n"
             "shared meshes for USE, PROTO instances expanded, materials as metallic-roughness, textures\n"
             "embedded, lights and viewpoints. Whatever cannot be carried (sensors, Script, Text, ...) is a\n"
-            "warning naming the node and its position. See docs/gltf.md.",
+            "warning naming the node and its position. See docs/gltf.md.\n"
+            "Legacy content is read leniently: nodes of unknown type (other browsers' extensions) are\n"
+            "skipped with their body, unknown fields with their value, each with a warning, and the report\n"
+            "counts them; VRML 1.0 files are read too. --strict refuses such files instead.\n"
+            "Given directories (or several files), every .wrl, .wrl.gz and .wrz below them is converted\n"
+            "into the same place under OUTDIR, one process per file, with a JSON-lines report of every\n"
+            "file; outputs newer than their input are kept (a second run converts nothing, a stopped run\n"
+            "resumes). A bad file never stops the run; the exit status is 1 when any file failed.\n"
+            "See docs/batch.md.",
             opts);
   if (!args.parse(argc, argv)) return kExitUsage;
   if (args.helpRequested()) return kExitOk;
-  if (args.positionals().size() != 1) return args.usageError("expected one IN.wrl");
+  if (args.positionals().empty()) return args.usageError("expected IN.wrl (or directories)");
+  bool batch = args.positionals().size() > 1;
+  for (const std::string& p : args.positionals()) batch = batch || std::filesystem::is_directory(p);
+  if (batch) {
+    BatchOptions bo;
+    bo.inputs = args.positionals();
+    bo.out_dir = args.get("--output");
+    if (bo.out_dir.empty()) return args.usageError("-o OUTDIR is required");
+    if (endsWith(bo.out_dir, ".glb") || endsWith(bo.out_dir, ".gltf"))
+      return args.usageError("with directories or several inputs, -o names an output directory");
+    if (args.has("--jobs")) {
+      auto j = parseCount(args.get("--jobs"));
+      if (!j || *j < 1 || *j > 256) return args.usageError("--jobs needs a number from 1 to 256");
+      bo.jobs = static_cast<int>(*j);
+    }
+    if (args.has("--shard") && !parseShard(args.get("--shard"), bo.shard, bo.shards))
+      return args.usageError("--shard needs I/N with 0 <= I < N");
+    bo.report = args.get("--report");
+    bo.force = args.has("--force");
+    for (const char* flag : {"--draco", "--meshopt", "--strict", "--inline", "--no-externproto"})
+      if (args.has(flag)) bo.pass_args.push_back(flag);
+    for (const char* opt : {"--root", "--max-size"})
+      if (args.has(opt)) bo.pass_args.insert(bo.pass_args.end(), {opt, args.get(opt)});
+    return runConvertBatch(bo);
+  }
+  for (const char* o : {"--jobs", "--shard", "--report", "--force"})
+    if (args.has(o)) return args.usageError(std::string(o) + " is for directories (iface convert DIR... -o OUTDIR)");
   ParseOptions po;
   if (!parseOptionsFrom(args, po)) return kExitUsage;
+  lenientFrom(args, true, po);
   GltfOptions go;
   if (!gltfOptionsFrom(args, go)) return kExitUsage;
-  auto scene = loadScene(args.positionals()[0], po);
-  if (!scene) return kExitError;
+  const std::string result = args.get("--result-json");
+  DiagnosticSink psink;
+  auto scene = parseVrmlFile(args.positionals()[0], po, psink);
+  printDiagnostics(psink, args.has("--quiet"));
   DiagnosticSink sink;
+  if (psink.hasErrors()) {
+    writeResult(result, false, psink, sink, scene.get(), 0);
+    return kExitError;
+  }
   GltfReport report;
   std::string bytes;
   bool ok = sceneToGltf(*scene, go, bytes, &report, sink);
   printDiagnostics(sink, args.has("--quiet"));
-  if (!ok || sink.hasErrors()) return kExitError;
-  if (!writeOutput(args.get("--output"), bytes, "convert")) return kExitError;
+  if (!ok || sink.hasErrors() || !writeOutput(args.get("--output"), bytes, "convert")) {
+    writeResult(result, false, psink, sink, scene.get(), 0);
+    return kExitError;
+  }
   printGltfReport(report, args.get("--output"), "convert");
+  if (std::string d = droppedSummary(scene->dropped); !d.empty()) std::fprintf(stderr, "iface convert: %s\n", d.c_str());
+  writeResult(result, true, psink, sink, scene.get(), bytes.size());
   return kExitOk;
 }
 

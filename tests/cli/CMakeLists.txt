@@ -8,3 +8,12 @@ iface_add_gtest(anim_cli_test
   SOURCES anim_cli_test.cpp
   DEPS iface_base LABELS cli)
 add_dependencies(anim_cli_test iface)
+
+# Legacy content: VRML 1.0 upgraded, converted and rendered (checked by tovrmlx3d too), and
+# whole trees converted in batches (report, resume, a stopped run, shards).
+if(IFACE_WITH_GLTF)
+  iface_add_gtest(legacy_cli_test
+    SOURCES legacy_cli_test.cpp
+    DEPS iface_base LABELS cli TIMEOUT 900)
+  add_dependencies(legacy_cli_test iface)
+endif()

@@ -1,0 +1,292 @@
+// Legacy content through the `iface` command: VRML 1.0 files converted, rendered and upgraded
+// (the upgrade checked by `iface check` and by Castle's tovrmlx3d, an independent reader), and
+// whole trees converted in batches: report, resume, a killed run, shards.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "support/test_support.h"
+
+namespace iface {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+std::string iface() { return test::ifaceBinary(); }
+
+bool haveCastle() { return test::run("command -v tovrmlx3d").status == 0; }
+
+// Every VRML 1.0 node type in one file (the 36 of the 1.0C specification).
+const char* kAllTypes1 =
+    "#VRML V1.0 ascii\n"
+    "Separator {\n"
+    "  Info { string \"all node types\" }\n"
+    "  PerspectiveCamera { position 0 0 10 }\n"
+    "  OrthographicCamera { position 0 0 20 height 4 }\n"
+    "  DirectionalLight { direction 0 0 -1 }\n"
+    "  PointLight { location 0 5 0 }\n"
+    "  SpotLight { location 0 0 5 }\n"
+    "  ShapeHints { vertexOrdering COUNTERCLOCKWISE shapeType SOLID creaseAngle 0.8 }\n"
+    "  Material { diffuseColor [1 0 0, 0 1 0] }\n"
+    "  MaterialBinding { value PER_FACE }\n"
+    "  NormalBinding { value PER_VERTEX_INDEXED }\n"
+    "  Normal { vector [0 0 1] }\n"
+    "  Coordinate3 { point [0 0 0, 1 0 0, 1 1 0, 0 1 0] }\n"
+    "  TextureCoordinate2 { point [0 0, 1 0, 1 1, 0 1] }\n"
+    "  Texture2 { image 2 1 1 0xFF 0x00 }\n"
+    "  Texture2Transform { rotation 0.5 }\n"
+    "  IndexedFaceSet { coordIndex [0 1 2 -1, 0 2 3 -1] normalIndex [0 0 0 -1, 0 0 0 -1] }\n"
+    "  Texture2 { }\n"
+    "  MaterialBinding { value OVERALL }\n"
+    "  IndexedLineSet { coordIndex [0 1 2 3] }\n"
+    "  PointSet { numPoints 2 }\n"
+    "  TransformSeparator { Transform { translation 2 0 0 scaleFactor 2 2 2 } Cube { } }\n"
+    "  Group { Translation { translation 0 3 0 } Sphere { } }\n"
+    "  Rotation { rotation 0 1 0 0.5 }\n"
+    "  Scale { scaleFactor 1 2 1 }\n"
+    "  MatrixTransform { matrix 1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1 }\n"
+    "  Cone { } Cylinder { }\n"
+    "  FontStyle { family TYPEWRITER } AsciiText { string \"hi\" }\n"
+    "  WWWAnchor { name \"other.wrl\" Cube { } }\n"
+    "  WWWInline { name \"missing.wrl\" }\n"
+    "  LOD { range [5] Cube { } Sphere { } }\n"
+    "  Switch { whichChild 0 Cube { } }\n"
+    "}\n";
+
+// The corpus's VRML 1.0 files, by MANIFEST.tsv's first_line column.
+std::vector<std::string> corpusVrml1() {
+  std::vector<std::string> out;
+  std::string corpus = test::sharedDir() + "/corpus";
+  std::ifstream m(corpus + "/MANIFEST.tsv");
+  for (std::string line; std::getline(m, line);) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, '\t');) c.push_back(f);
+    if (c.size() > 3 && c[3].rfind("#VRML V1.0", 0) == 0) out.push_back(corpus + "/" + c[0]);
+  }
+  return out;
+}
+
+class Vrml1Cli : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = test::tempDir("legacy_vrml1"); }
+  // fmt upgrades, check and tovrmlx3d accept the upgrade, convert and render accept the input.
+  void upgradeConvertRender(const std::string& in, const std::string& tag) {
+    SCOPED_TRACE(in);
+    std::string wrl = dir_ + "/" + tag + ".wrl";
+    auto fmt = test::run(iface() + " fmt '" + in + "' -o " + wrl);
+    ASSERT_EQ(fmt.status, 0) << fmt.err;
+    auto check = test::run(iface() + " check " + wrl);
+    EXPECT_EQ(check.status, 0) << check.err;
+    EXPECT_EQ(test::readText(wrl).rfind("#VRML V2.0 utf8", 0), 0u);
+    if (haveCastle()) {
+      auto castle = test::run("tovrmlx3d " + wrl + " >/dev/null");
+      EXPECT_EQ(castle.err, "") << "tovrmlx3d on the upgraded " << in;
+    }
+    auto conv = test::run(iface() + " convert '" + in + "' -o " + dir_ + "/" + tag + ".glb");
+    EXPECT_EQ(conv.status, 0) << conv.err;
+    auto render = test::run(iface() + " render '" + in + "' -o " + dir_ + "/" + tag + ".png --size 48x48");
+    EXPECT_EQ(render.status, 0) << render.err;
+    // --strict refuses a 1.0 file, as check does.
+    auto strict = test::run(iface() + " convert '" + in + "' --strict -o " + dir_ + "/" + tag + "-strict.glb");
+    EXPECT_EQ(strict.status, 1);
+    EXPECT_THAT(strict.err, HasSubstr("VRML 1.0"));
+  }
+  std::string dir_;
+};
+
+TEST_F(Vrml1Cli, EveryNodeTypeUpgradesConvertsAndRenders) {
+  std::string in = dir_ + "/all1.wrl";
+  test::writeText(in, kAllTypes1);
+  upgradeConvertRender(in, "all");
+}
+
+TEST_F(Vrml1Cli, CorpusFiles) {
+  IFACE_REQUIRE_SHARED();
+  std::vector<std::string> files = corpusVrml1();
+  EXPECT_GE(files.size(), 5u);
+  int i = 0;
+  for (const std::string& f : files) upgradeConvertRender(f, "c" + std::to_string(i++));
+}
+
+// ---------------------------------------------------------------- batches
+
+// A tree of `n` files: small corpus files (valid VRML97, extension content, VRML 1.0) repeated
+// through symbolic links in nested folders, and `broken` unreadable ones.
+struct Tree {
+  std::string root;
+  std::set<std::string> files;   // every input path
+  std::set<std::string> broken;  // the inputs that must fail
+};
+
+Tree makeTree(const std::string& root, std::size_t n, std::size_t broken) {
+  Tree t;
+  t.root = root;
+  std::vector<std::string> sources;
+  std::string corpus = test::sharedDir() + "/corpus";
+  std::ifstream m(corpus + "/MANIFEST.tsv");
+  std::string line;
+  std::getline(m, line);
+  while (std::getline(m, line) && sources.size() < 40) {
+    std::string path = line.substr(0, line.find('\t'));
+    std::string rest = line.substr(line.find('\t') + 1);
+    long bytes = std::stol(rest.substr(0, rest.find('\t')));
+    // Small files of the folders whose files all convert (the xj3d error tests would fail).
+    if (bytes < 20000 && path.rfind("castle-demo-models/vrml_2/", 0) == 0 && path.find("warnings") == std::string::npos &&
+        path.find(".gz") == std::string::npos)
+      sources.push_back(corpus + "/" + path);
+  }
+  for (std::size_t i = 0; i + broken < n; ++i) {
+    std::string dir = root + "/d" + std::to_string(i % 10) + "/e" + std::to_string(i % 7);
+    fs::create_directories(dir);
+    std::string link = dir + "/f" + std::to_string(i) + ".wrl";
+    fs::create_symlink(sources[i % sources.size()], link);
+    t.files.insert(link);
+  }
+  for (std::size_t i = 0; i < broken; ++i) {
+    std::string p = root + "/broken" + std::to_string(i) + (i % 2 ? ".wrl" : ".wrz");
+    test::writeText(p, i % 2 ? "#VRML V2.0 utf8\nGroup { children [ Shape { geometry Box { size 1 2 } " : "not vrml at all");
+    t.files.insert(p);
+    t.broken.insert(p);
+  }
+  return t;
+}
+
+struct ReportLine {
+  std::string input, status;
+};
+
+std::vector<ReportLine> readReport(const std::string& path) {
+  std::vector<ReportLine> out;
+  std::ifstream f(path);
+  for (std::string line; std::getline(f, line);) {
+    auto field = [&](const std::string& k) {
+      std::size_t at = line.find("\"" + k + "\": \"");
+      if (at == std::string::npos) return std::string();
+      at += k.size() + 5;
+      return line.substr(at, line.find('"', at) - at);
+    };
+    out.push_back({field("input"), field("status")});
+  }
+  return out;
+}
+
+std::size_t countParts(const std::string& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    n += e.path().string().find(".part.glb") != std::string::npos;
+  return n;
+}
+
+class Batch : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = test::tempDir("legacy_batch"); }
+  std::string dir_;
+};
+
+TEST_F(Batch, TreeReportResumeAndBadFiles) {
+  IFACE_REQUIRE_SHARED();
+  Tree t = makeTree(dir_ + "/in", 200, 4);
+  std::string out = dir_ + "/out";
+  auto first = test::run(iface() + " convert " + t.root + " -o " + out + " -j 2");
+  EXPECT_EQ(first.status, 1) << "broken files make the exit status 1\n" << first.err;
+  std::vector<ReportLine> r1 = readReport(out + "/report.jsonl");
+  ASSERT_EQ(r1.size(), t.files.size());
+  std::set<std::string> seen;
+  for (const ReportLine& l : r1) {
+    seen.insert(l.input);
+    EXPECT_EQ(l.status, t.broken.count(l.input) ? "failed" : "ok") << l.input;
+  }
+  EXPECT_EQ(seen, t.files);
+  // The tree is mirrored: d3/e5/f73.wrl -> d3/e5/f73.glb, a valid GLB container.
+  std::string glb = out + "/d3/e3/f73.glb";
+  ASSERT_TRUE(fs::exists(glb));
+  EXPECT_EQ(test::readText(glb).substr(0, 4), "glTF");
+  EXPECT_EQ(countParts(out), 0u);
+  // A second run converts nothing: every good output is newer than its input.
+  auto second = test::run(iface() + " convert " + t.root + " -o " + out + " -j 2");
+  std::vector<ReportLine> r2 = readReport(out + "/report.jsonl");
+  ASSERT_EQ(r2.size(), t.files.size());
+  for (const ReportLine& l : r2) EXPECT_EQ(l.status, t.broken.count(l.input) ? "failed" : "skipped") << l.input;
+}
+
+TEST_F(Batch, KilledRunResumes) {
+  IFACE_REQUIRE_SHARED();
+  Tree t = makeTree(dir_ + "/in", 200, 0);
+  std::string out = dir_ + "/out";
+  fs::create_directories(out);
+  // Run in its own process group, stopped hard once part of the tree is done.
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    setpgid(0, 0);
+    std::string cmd = iface() + " convert " + t.root + " -o " + out + " -j 2 --report " + dir_ + "/killed.jsonl >/dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (readReport(dir_ + "/killed.jsonl").size() < 30 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(-pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::size_t done_before = readReport(dir_ + "/killed.jsonl").size();
+  ASSERT_GE(done_before, 30u);
+  ASSERT_LT(done_before, t.files.size()) << "the run finished before it could be stopped";
+  auto resumed = test::run(iface() + " convert " + t.root + " -o " + out + " -j 2");
+  EXPECT_EQ(resumed.status, 0) << resumed.err;
+  std::vector<ReportLine> r = readReport(out + "/report.jsonl");
+  ASSERT_EQ(r.size(), t.files.size());
+  std::size_t skipped = 0;
+  for (const ReportLine& l : r) {
+    EXPECT_NE(l.status, "failed") << l.input;
+    skipped += l.status == "skipped";
+  }
+  EXPECT_GE(skipped, done_before);
+  EXPECT_LT(skipped, t.files.size());
+  EXPECT_EQ(countParts(out), 0u) << "half-written outputs are replaced";
+}
+
+TEST_F(Batch, ShardsAreDisjointCoveringAndStable) {
+  IFACE_REQUIRE_SHARED();
+  Tree t = makeTree(dir_ + "/in", 90, 0);
+  std::string out = dir_ + "/out";
+  std::set<std::string> all;
+  std::vector<std::set<std::string>> slices(3);
+  for (int i = 0; i < 3; ++i) {
+    std::string rep = dir_ + "/shard" + std::to_string(i) + ".jsonl";
+    auto r = test::run(iface() + " convert " + t.root + " -o " + out + " -j 2 --shard " + std::to_string(i) + "/3 --report " + rep);
+    EXPECT_EQ(r.status, 0) << r.err;
+    for (const ReportLine& l : readReport(rep)) {
+      EXPECT_TRUE(all.insert(l.input).second) << l.input << " is in two slices";
+      slices[static_cast<std::size_t>(i)].insert(l.input);
+    }
+    EXPECT_FALSE(slices[static_cast<std::size_t>(i)].empty());
+  }
+  EXPECT_EQ(all, t.files);
+  // The same slice again: the same files (now all up to date).
+  std::string rep = dir_ + "/again.jsonl";
+  test::run(iface() + " convert " + t.root + " -o " + out + " --shard 1/3 --report " + rep);
+  std::set<std::string> again;
+  for (const ReportLine& l : readReport(rep)) {
+    again.insert(l.input);
+    EXPECT_EQ(l.status, "skipped");
+  }
+  EXPECT_EQ(again, slices[1]);
+  EXPECT_EQ(test::run(iface() + " convert " + t.root + " -o " + out + " --shard 3/3").status, 2);
+}
+
+}  // namespace
+}  // namespace iface
