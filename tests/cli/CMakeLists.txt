@@ -19,3 +19,11 @@ iface_add_gtest(refine_cli_test
   SOURCES refine_cli_test.cpp
   DEPS iface_rig iface_render LABELS cli)
 add_dependencies(refine_cli_test iface sample_head)
+# Legacy content: VRML 1.0 upgraded, converted and rendered (checked by tovrmlx3d too), and
+# whole trees converted in batches (report, resume, a stopped run, shards).
+if(IFACE_WITH_GLTF)
+  iface_add_gtest(legacy_cli_test
+    SOURCES legacy_cli_test.cpp
+    DEPS iface_base LABELS cli TIMEOUT 900)
+  add_dependencies(legacy_cli_test iface)
+endif()
