@@ -22,7 +22,6 @@ IFACE_APT_PACKAGES=(
   view3dscene chromium
   libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us pocketsphinx-testdata libsndfile1-dev libsamplerate0-dev
   espeak-ng sox
-  emscripten binaryen node-acorn
   emscripten binaryen node-acorn libcivetweb-dev
 )
 

@@ -242,7 +242,7 @@ int runStudio(int argc, char** argv) {
   DiagnosticSink sink;
   GltfOptions go;
   std::string glb;
-  if (!rigToGltf(*in.rig, nullptr, go, glb, nullptr, sink) || sink.hasErrors()) {
+  if (!rigToGltf(*in.rig, static_cast<const BakedAnimation*>(nullptr), go, glb, nullptr, sink) || sink.hasErrors()) {
     printDiagnostics(sink);
     return kExitError;
   }
