@@ -281,9 +281,14 @@ try {
   await page.fill('input.val[data-name=smile_left]', '0.8');
   await page.fill('input.val[data-name=smile_right]', '0.8');
   await page.fill('input.val[data-name=mouth_ahh]', '0.5');
+  // Rigid changes too: the head turned 12 degrees, an eyebrow raised, the eyes to the side.
+  await page.fill('input.val[data-name=head_rot_y]', '0.4');
+  await page.fill('input.val[data-name=eyebrow_left]', '1');
+  await page.fill('input.val[data-name=eyes_left]', '0.6');
   await page.evaluate(() => window.studio.frame());
   const png = path.join(o.tmp, 'render.png');
-  iface(o, ['render', rigFile, '--set', 'smile_left=0.8', '--set', 'smile_right=0.8', '--set', 'mouth_ahh=0.5', '--size', '512x512', '-o', png]);
+  iface(o, ['render', rigFile, '--set', 'smile_left=0.8', '--set', 'smile_right=0.8', '--set', 'mouth_ahh=0.5', '--set', 'head_rot_y=0.4',
+    '--set', 'eyebrow_left=1', '--set', 'eyes_left=0.6', '--size', '512x512', '-o', png]);
   const pagePng = await page.locator('#face').screenshot();
   fs.writeFileSync(path.join(o.tmp, 'page.png'), pagePng);
   const cmp = await page.evaluate(async ([a, b, bgc]) => {
