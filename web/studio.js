@@ -145,9 +145,14 @@ async function main() {
     camera.add(l.target); // at the camera: the light shines along -dir in camera space
   }
   world.add(new THREE.AmbientLight(0xffffff, 0.2 * 0.5 * 2 * Math.PI));
+  // As `iface render` frames a rig: on the canonical face and the pose together, so small
+  // expressions keep the canonical framing and a turned head stays in the picture.
+  let restBox = null;
   function frame() {
     gltf.scene.updateMatrixWorld(true);
     const box = new THREE.Box3().setFromObject(gltf.scene, true);
+    if (!restBox) restBox = box.clone();
+    box.union(restBox);
     const ctr = box.getCenter(new THREE.Vector3());
     const tan = Math.tan((45 * Math.PI) / 180 / 2);
     const margin = 1.12;

@@ -315,9 +315,9 @@ try {
   console.log(`page vs iface render: ${JSON.stringify(cmp)}`);
   check(cmp.size[0] === 512 && cmp.size[1] === 512, 'both pictures are 512x512');
   // Tolerances: the two rasterizers differ in antialiasing and in the lighting details (three.js's
-  // Lambert model has no VRML specular term): the silhouettes overlap by 93% or more and the colours
+  // Lambert model has no VRML specular term): the silhouettes overlap by 98% or more and the colours
   // of the face differ by at most 12% of the range on average.
-  check(cmp.iou >= 0.93, `the silhouettes match (IoU ${cmp.iou.toFixed(3)})`);
+  check(cmp.iou >= 0.98, `the silhouettes match (IoU ${cmp.iou.toFixed(3)})`);
   check(cmp.mean <= 0.12 * 255, `the colours match (mean difference ${cmp.mean.toFixed(1)} of 255)`);
   console.log(stamp());
   // ---- 8. URL parameters open a script at a time ------------------------------------------------
