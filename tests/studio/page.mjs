@@ -112,7 +112,6 @@ try {
   await page.goto(`${url}?play=0`);
   await page.waitForFunction(() => window.studio && window.studio.ready && window.studio.frames > 2 && window.studio.wsOpen, null, { timeout: 60000 });
   check(errors.length === 0, `the page loads with no console error (${errors.join('; ')})`);
-  console.log(stamp());
 
   console.log(stamp());
   // ---- 1. the module in the browser equals native at 200 times of the demo ------------------------
