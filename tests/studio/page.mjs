@@ -112,7 +112,6 @@ try {
   await page.goto(`${url}?play=0`);
   await page.waitForFunction(() => window.studio && window.studio.ready && window.studio.frames > 2 && window.studio.wsOpen, null, { timeout: 60000 });
   check(errors.length === 0, `the page loads with no console error (${errors.join('; ')})`);
-  console.log(stamp());
 
   console.log(stamp());
   // ---- 1. the module in the browser equals native at 200 times of the demo ------------------------
@@ -281,9 +280,14 @@ try {
   await page.fill('input.val[data-name=smile_left]', '0.8');
   await page.fill('input.val[data-name=smile_right]', '0.8');
   await page.fill('input.val[data-name=mouth_ahh]', '0.5');
+  // Rigid changes too: the head turned 12 degrees, an eyebrow raised, the eyes to the side.
+  await page.fill('input.val[data-name=head_rot_y]', '0.4');
+  await page.fill('input.val[data-name=eyebrow_left]', '1');
+  await page.fill('input.val[data-name=eyes_left]', '0.6');
   await page.evaluate(() => window.studio.frame());
   const png = path.join(o.tmp, 'render.png');
-  iface(o, ['render', rigFile, '--set', 'smile_left=0.8', '--set', 'smile_right=0.8', '--set', 'mouth_ahh=0.5', '--size', '512x512', '-o', png]);
+  iface(o, ['render', rigFile, '--set', 'smile_left=0.8', '--set', 'smile_right=0.8', '--set', 'mouth_ahh=0.5', '--set', 'head_rot_y=0.4',
+    '--set', 'eyebrow_left=1', '--set', 'eyes_left=0.6', '--size', '512x512', '-o', png]);
   const pagePng = await page.locator('#face').screenshot();
   fs.writeFileSync(path.join(o.tmp, 'page.png'), pagePng);
   const cmp = await page.evaluate(async ([a, b, bgc]) => {
@@ -310,9 +314,9 @@ try {
   console.log(`page vs iface render: ${JSON.stringify(cmp)}`);
   check(cmp.size[0] === 512 && cmp.size[1] === 512, 'both pictures are 512x512');
   // Tolerances: the two rasterizers differ in antialiasing and in the lighting details (three.js's
-  // Lambert model has no VRML specular term): the silhouettes overlap by 93% or more and the colours
+  // Lambert model has no VRML specular term): the silhouettes overlap by 98% or more and the colours
   // of the face differ by at most 12% of the range on average.
-  check(cmp.iou >= 0.93, `the silhouettes match (IoU ${cmp.iou.toFixed(3)})`);
+  check(cmp.iou >= 0.98, `the silhouettes match (IoU ${cmp.iou.toFixed(3)})`);
   check(cmp.mean <= 0.12 * 255, `the colours match (mean difference ${cmp.mean.toFixed(1)} of 255)`);
   console.log(stamp());
   // ---- 8. URL parameters open a script at a time ------------------------------------------------
