@@ -22,14 +22,20 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(IfaceWarnings)
 include(IfaceDependencies)
 
-# Every project target includes from the repository root (parsers/, exporters/) and from src/.
-set(IFACE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+# Every project target includes from the repository root (parsers/, exporters/), from src/ and
+# from the generated headers (iface/base/version.h: the version above is its one source).
+set(IFACE_GENERATED_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(src/iface/base/version.h.in ${IFACE_GENERATED_INCLUDE_DIR}/iface/base/version.h @ONLY)
+set(IFACE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${IFACE_GENERATED_INCLUDE_DIR})
 
 add_subdirectory(src)
 add_subdirectory(parsers)
 add_subdirectory(exporters)
 add_subdirectory(src/cli)
 add_subdirectory(samples)
+if(IFACE_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(IFACE_TESTS)
   enable_testing()
@@ -41,3 +47,4 @@ endif()
 if(IFACE_FUZZ)
   add_subdirectory(fuzz)
 endif()
+include(IfaceInstall)

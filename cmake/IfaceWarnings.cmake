@@ -12,11 +12,26 @@ if(IFACE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# iface_add_library(NAME SOURCES... [DEPS ...]): a static project library with the common settings.
+# iface_add_library(NAME SOURCES... [DEPS ...] [PRIVATE_DEPS ...] [EXPORT core|gltf|none]): a static
+# project library with the common settings. It is installed into the InterFace package's export set
+# EXPORT (core unless told otherwise; cmake/IfaceInstall.cmake): in the build tree it includes from
+# the repository root and src/, once installed from include/ and include/iface/ (docs/embedding.md).
+set_property(GLOBAL PROPERTY IFACE_EXPORTED_core "")
+set_property(GLOBAL PROPERTY IFACE_EXPORTED_gltf "")
 function(iface_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "EXPORT" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT ARG_EXPORT)
+    set(ARG_EXPORT core)
+  endif()
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${IFACE_INCLUDE_DIRS})
-  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE iface_warnings ${ARG_PRIVATE_DEPS})
-  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  foreach(_dir IN LISTS IFACE_INCLUDE_DIRS)
+    target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${_dir}>)
+  endforeach()
+  target_include_directories(${name} PUBLIC $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/iface>)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE $<BUILD_INTERFACE:iface_warnings> ${ARG_PRIVATE_DEPS})
+  string(REGEX REPLACE "^iface_" "" _export_name ${name})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${_export_name})
+  if(NOT ARG_EXPORT STREQUAL "none")
+    set_property(GLOBAL APPEND PROPERTY IFACE_EXPORTED_${ARG_EXPORT} ${name})
+  endif()
 endfunction()

@@ -33,3 +33,19 @@ add_subdirectory(cli)
 if(IFACE_WITH_GLTF)
   add_subdirectory(gltf)
 endif()
+
+# The installed package, used from a project of its own (tests/consumer). Installs into a prefix
+# inside the build directory; needs the whole build (it installs everything).
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
+
+# The Python module, with pytest: tests/python and the worked example of docs/python.md.
+if(IFACE_PYTHON)
+  add_test(NAME python_pytest
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --doctest-glob=python.md
+            ${CMAKE_CURRENT_SOURCE_DIR}/python ${CMAKE_SOURCE_DIR}/docs/python.md
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python_pytest PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;IFACE_PYTHON_DIR=${CMAKE_BINARY_DIR}/python;IFACE_BINARY_DIR=${CMAKE_BINARY_DIR};IFACE_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()

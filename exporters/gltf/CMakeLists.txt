@@ -8,5 +8,5 @@ set_target_properties(iface_tinygltf PROPERTIES
 
 iface_add_library(iface_gltf
   SOURCES scene_export.cpp rig_export.cpp interp_export.cpp draco.cpp meshopt.cpp
-  DEPS iface_rig iface_anim iface_render iface_bake
+  DEPS iface_rig iface_anim iface_render iface_bake EXPORT gltf
   PRIVATE_DEPS iface_tinygltf draco::draco Eigen3::Eigen meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 
 #include "exporters/gltf/builder.h"
 #include "iface/base/file_io.h"
+#include "iface/base/version.h"
 #include "iface/geom/flatten.h"
 #include "iface/render/image.h"
 #include "iface/scene/expand.h"
@@ -661,7 +662,7 @@ std::string base64(const std::vector<unsigned char>& d) {
 // A .glb is a 12-byte header, the JSON chunk (padded with spaces) and the BIN chunk (zeros).
 bool Builder::finish(std::string& out) {
   model.asset.version = "2.0";
-  model.asset.generator = "InterFace iface 0.1.0";
+  model.asset.generator = kGenerator;
   if (opts.meshopt && !meshoptCompress(*this, sink)) return false;
   std::vector<unsigned char> data = std::move(bin);
   bin.clear();

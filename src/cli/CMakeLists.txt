@@ -4,7 +4,8 @@ iface_add_library(iface_cli_verbs
     cmd_extract.cpp cmd_rig.cpp cmd_pose.cpp cmd_import_tri.cpp
     anim_common.cpp cmd_weights.cpp cmd_live.cpp cmd_bake.cpp
     cmd_render.cpp cmd_sheet.cpp
-  DEPS iface_vrml97 iface_vrml_writer iface_rig iface_tri iface_render iface_anim_parsers iface_vrml_bake Threads::Threads)
+  DEPS iface_vrml97 iface_vrml_writer iface_rig iface_tri iface_render iface_anim_parsers iface_vrml_bake Threads::Threads
+  EXPORT none)
 
 # The glTF verbs need the glTF exporter (IFACE_WITH_GLTF).
 if(IFACE_WITH_GLTF)

@@ -7,6 +7,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "iface/base/version.h"
 
 namespace {
 
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
     return iface::cli::kExitOk;
   }
   if (verb == "--version") {
-    std::printf("iface 0.1.0\n");
+    std::printf("iface %s\n", iface::kVersionString);
     return iface::cli::kExitOk;
   }
   for (const Verb& v : kVerbs)
