@@ -27,7 +27,7 @@ iface_add_gtest(geom_test
 add_subdirectory(anim)
 
 iface_add_gtest(rig_test
-  SOURCES rig/rig_test.cpp
+  SOURCES rig/rig_test.cpp rig/morph_test.cpp
   DEPS iface_rig LABELS rig)
 
 iface_add_gtest(render_test

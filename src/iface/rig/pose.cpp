@@ -82,7 +82,7 @@ void setVec3s(Node* n, const char* field, const std::vector<Vec3>& pts) {
 std::unique_ptr<Scene> FaceRig::sceneFor(const PosedRig& posed) const {
   // A deep copy of the canonical face (it has no PROTOs left, so "expanding" only copies it).
   DiagnosticSink quiet;
-  std::unique_ptr<Scene> s = expandPrototypes(*canonical_, quiet);
+  std::unique_ptr<Scene> s = expandPrototypes(canonicalScene(), quiet);
   NodeKeys keys = computeNodeKeys(*s);
   std::vector<bool> moved(meshes_.size(), false);
   for (std::size_t m = 0; m < meshes_.size(); ++m) {

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <optional>
 
+#include "parsers/vrml97/parser.h"
+
 namespace iface {
 
 FaceRig::FaceRig() = default;
@@ -16,7 +18,25 @@ int FaceRig::find(std::string_view name) const {
   return -1;
 }
 
-const Scene& FaceRig::canonicalScene() const { return *canonical_; }
+const Scene& FaceRig::canonicalScene() const {
+  std::call_once(*canonical_once_, [this] {
+    if (canonical_) return;  // extract() sets it; so does loading a file without a MESH section
+    DiagnosticSink sink;
+    ParseOptions po;
+    po.resolve_externprotos = false;
+    canonical_ = parseVrml(canonical_text_, canonical_name_, po, sink);
+    if (sink.hasErrors()) {
+      canonical_error_ = "the canonical face does not parse: " + formatDiagnostic(sink.diagnostics()[0]);
+      canonical_ = std::make_unique<Scene>();
+    }
+  });
+  return *canonical_;
+}
+
+const std::string& FaceRig::canonicalSceneError() const {
+  canonicalScene();
+  return canonical_error_;
+}
 
 namespace {
 std::optional<double> number(const std::string& s) {

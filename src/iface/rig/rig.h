@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -112,8 +113,12 @@ class FaceRig {
   const std::vector<RigField>& fields() const { return fields_; }
   double tolerance() const { return tolerance_; }
 
-  // The canonical face (PROTO instances expanded), as a scene.
+  // The canonical face (PROTO instances expanded), as a scene. A rig loaded from a file with a
+  // MESH section (docs/rig-format.md) parses it on first use only: loading and posing never run
+  // the VRML97 reader. Thread-safe. When the stored text does not parse (a damaged file), the
+  // scene is empty and canonicalSceneError() says why.
   const Scene& canonicalScene() const;
+  const std::string& canonicalSceneError() const;
 
   // Poses into `out` (sized on first use; later calls with the same rig allocate nothing).
   // weights has one entry per expression (fewer: the rest are 0).
@@ -134,6 +139,7 @@ class FaceRig {
  private:
   friend class RigBuilder;
   friend class RigReader;
+  friend struct RigMeshSection;
   std::vector<std::string> names_;
   std::vector<Expression> expressions_;
   std::vector<RigMesh> meshes_;
@@ -141,7 +147,11 @@ class FaceRig {
   std::vector<RigField> fields_;
   double tolerance_ = 1e-6;
   std::string canonical_text_;            // the canonical scene as canonical VRML97 text
-  std::unique_ptr<Scene> canonical_;      // parsed from canonical_text_
+  std::string canonical_name_;            // its name in diagnostics
+  // Parsed from canonical_text_ on first use (canonicalScene()), guarded by canonical_once_.
+  mutable std::unique_ptr<Scene> canonical_;
+  mutable std::string canonical_error_;
+  mutable std::unique_ptr<std::once_flag> canonical_once_ = std::make_unique<std::once_flag>();
 };
 
 // Weights by name: "NAME=W" settings over a rig's expressions (later ones win). Unknown names are

@@ -4,11 +4,18 @@
 #include <cstring>
 
 #include "iface/base/file_io.h"
+#include "iface/base/version.h"
 #include "iface/rig/keys.h"
 #include "iface/rig/rig.h"
 #include "parsers/vrml97/parser.h"
 
 namespace iface {
+
+// rig_mesh_section.cpp: the MESH section.
+struct RigMeshSection {
+  static std::string encode(const FaceRig& rig);
+  static bool decode(std::string_view bytes, FaceRig& rig, std::string& error);
+};
 
 namespace {
 
@@ -66,7 +73,7 @@ void section(Out& o, const char tag[4], const std::string& payload) {
 
 std::string FaceRig::toBytes() const {
   nlohmann::json meta;
-  meta["generator"] = "InterFace iface 0.1.0";
+  meta["generator"] = kGenerator;
   meta["tolerance"] = tolerance_;
   meta["expressions"] = names_;
   nlohmann::json meshes = nlohmann::json::array();
@@ -109,10 +116,11 @@ std::string FaceRig::toBytes() const {
   Out o;
   o.raw(kMagic, 8);
   o.u32(kVersion);
-  o.u32(3);  // sections
+  o.u32(4);  // sections
   section(o, "META", meta.dump());
   section(o, "SCNE", gzipCompress(canonical_text_));
   section(o, "DLTA", deltas.s);
+  section(o, "MESH", RigMeshSection::encode(*this));
   return o.s;
 }
 
@@ -143,7 +151,7 @@ class RigReader {
     if (version != kVersion)
       return fail("version " + std::to_string(version) + " is not supported (this build reads version " +
                   std::to_string(kVersion) + ")");
-    std::string_view meta, scene, deltas;
+    std::string_view meta, scene, deltas, mesh;
     for (std::uint32_t i = 0; i < count; ++i) {
       char tag[4];
       std::uint32_t flags;
@@ -155,6 +163,7 @@ class RigReader {
       if (t == "META") meta = payload;
       else if (t == "SCNE") scene = payload;
       else if (t == "DLTA") deltas = payload;
+      else if (t == "MESH") mesh = payload;
       // Unknown sections are skipped: later minor additions stay readable.
     }
     if (meta.empty() || scene.empty() || deltas.empty()) return fail("a META, SCNE or DLTA section is missing");
@@ -192,6 +201,13 @@ class RigReader {
     Result<std::string> text = gunzip(scene);
     if (!text.ok()) return fail("SCNE: " + text.error());
     rig.canonical_text_ = std::move(*text);
+    rig.canonical_name_ = name_ + "#canonical";
+    if (!mesh.empty()) {
+      // The canonical values in binary: no parsing now (canonicalScene() parses on first use).
+      std::string error;
+      if (!RigMeshSection::decode(mesh, rig, error)) return fail("MESH: " + error);
+      return readDeltas(deltas, rig);
+    }
     DiagnosticSink scene_sink;
     ParseOptions po;
     po.resolve_externprotos = false;

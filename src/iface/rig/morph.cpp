@@ -1,0 +1,128 @@
+// Morph targets from a rig (morph.h): each moving IndexedFaceSet of the canonical face built as
+// triangles (clause 6.23), the rig's sparse point offsets carried to the render vertices made from
+// each point, and normal deltas from the posed faces' crease normals.
+#include "iface/rig/morph.h"
+
+#include <cmath>
+#include <unordered_map>
+
+#include "iface/geom/flatten.h"
+#include "iface/geom/mesh.h"
+#include "iface/rig/keys.h"
+#include "iface/rig/normals.h"
+#include "iface/rig/rig.h"
+
+namespace iface {
+
+namespace {
+// A normal delta component below this is rounding, not an expression. Unit: unit-normal components.
+constexpr float kNormalEpsilon = 1e-6f;
+}  // namespace
+
+MorphTargets buildMorphTargets(const FaceRig& rig) {
+  MorphTargets out;
+  out.names = rig.expressionNames();
+  const Scene& canon = rig.canonicalScene();
+  NodeKeys keys = computeNodeKeys(canon);
+  std::unordered_map<const Node*, std::uint32_t> mesh_of_coord;
+  for (std::uint32_t m = 0; m < rig.meshes().size(); ++m) {
+    if (rig.meshes()[m].is_normal) continue;
+    auto it = keys.by_key.find(rig.meshes()[m].key);
+    if (it != keys.by_key.end()) mesh_of_coord[it->second] = m;
+  }
+  const std::size_t ne = rig.expressions().size();
+  DiagnosticSink quiet;  // extract() has reported the geometry's problems already
+  for (const DrawItem& d : flattenScene(canon)) {
+    if (!d.geometry || !d.geometry->type || d.geometry->type->name != "IndexedFaceSet") continue;
+    auto mi = mesh_of_coord.find(d.geometry->child("coord"));
+    if (mi == mesh_of_coord.end()) continue;
+    const std::uint32_t m = mi->second;
+    std::vector<const MeshDelta*> delta_of(ne, nullptr);
+    bool moved = false;
+    for (std::size_t e = 0; e < ne; ++e)
+      for (const MeshDelta& md : rig.expressions()[e].meshes)
+        if (md.mesh == m && !md.indices.empty()) {
+          delta_of[e] = &md;
+          moved = true;
+        }
+    if (!moved) continue;
+
+    const Node* appearance = d.shape ? d.shape->child("appearance") : nullptr;
+    MeshOptions mo;
+    mo.default_texcoords = appearance && appearance->child("texture");
+    mo.corner_map = true;
+    TriMesh tri = buildIndexedFaceSet(*d.geometry, quiet, mo);
+    const std::vector<Vec3>& base_pts = rig.meshes()[m].points;
+    MorphMesh mm;
+    mm.key = rig.meshes()[m].key;
+    mm.rig_mesh = m;
+    mm.world = d.world.m;
+    mm.positions = tri.positions;
+    // Canonical normals by the same computation as the posed ones, so unmoved vertices get
+    // exactly zero normal deltas.
+    mm.normals = posedVertexNormals(*d.geometry, tri, base_pts);
+    if (mo.default_texcoords || tri.explicit_texcoords) mm.texcoords = tri.texcoords;
+    mm.indices = tri.indices;
+    mm.source_point = tri.source_coord;
+    mm.solid = tri.solid;
+
+    // The render vertices each rig point became.
+    std::vector<std::vector<std::uint32_t>> vertices_of(base_pts.size());
+    for (std::uint32_t v = 0; v < tri.source_coord.size(); ++v)
+      if (tri.source_coord[v] < base_pts.size()) vertices_of[tri.source_coord[v]].push_back(v);
+
+    for (std::uint32_t e = 0; e < ne; ++e) {
+      const MeshDelta* md = delta_of[e];
+      if (!md) continue;
+      MorphTarget t;
+      t.expression = e;
+      std::vector<Vec3> dpos(tri.positions.size());
+      std::vector<bool> has(tri.positions.size(), false);
+      std::vector<Vec3> pts = base_pts;
+      for (std::size_t k = 0; k < md->indices.size(); ++k) {
+        pts[md->indices[k]] += md->offsets[k];
+        for (std::uint32_t v : vertices_of[md->indices[k]]) {
+          dpos[v] = md->offsets[k];
+          has[v] = true;
+        }
+      }
+      for (std::uint32_t v = 0; v < dpos.size(); ++v)
+        if (has[v]) {
+          t.positions.vertices.push_back(v);
+          t.positions.deltas.push_back(dpos[v]);
+        }
+      std::vector<Vec3> posed_n = posedVertexNormals(*d.geometry, tri, pts);
+      for (std::uint32_t v = 0; v < posed_n.size() && v < mm.normals.size(); ++v) {
+        Vec3 dn = posed_n[v] - mm.normals[v];
+        if (std::fabs(dn.x) > kNormalEpsilon || std::fabs(dn.y) > kNormalEpsilon || std::fabs(dn.z) > kNormalEpsilon) {
+          t.normals.vertices.push_back(v);
+          t.normals.deltas.push_back(dn);
+        }
+      }
+      mm.targets.push_back(std::move(t));
+    }
+    out.meshes.push_back(std::move(mm));
+  }
+  return out;
+}
+
+void blendMorphMesh(const MorphMesh& mesh, std::span<const float> weights, std::vector<Vec3>& positions,
+                    std::vector<Vec3>& normals) {
+  positions.assign(mesh.positions.begin(), mesh.positions.end());
+  normals.assign(mesh.normals.begin(), mesh.normals.end());
+  bool normals_moved = false;
+  for (const MorphTarget& t : mesh.targets) {
+    const float w = t.expression < weights.size() ? weights[t.expression] : 0.0f;
+    if (w == 0) continue;
+    for (std::size_t k = 0; k < t.positions.vertices.size(); ++k) positions[t.positions.vertices[k]] += t.positions.deltas[k] * w;
+    for (std::size_t k = 0; k < t.normals.vertices.size(); ++k) normals[t.normals.vertices[k]] += t.normals.deltas[k] * w;
+    normals_moved = normals_moved || !t.normals.vertices.empty();
+  }
+  if (!normals_moved) return;
+  for (Vec3& n : normals) {
+    float l = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    if (l > 0) n = n * (1.0f / l);
+  }
+}
+
+}  // namespace iface
