@@ -33,3 +33,26 @@ if(_om_inc)
   target_include_directories(iface_openmesh SYSTEM INTERFACE ${_om_inc})
 endif()
 target_compile_definitions(iface_openmesh INTERFACE _USE_MATH_DEFINES)
+
+# Python bindings (docs/python.md): pybind11 and numpy from Debian (python3-pybind11, python3-dev,
+# python3-numpy; pytest from python3-pytest). Debian's interpreter is preferred over any other one
+# earlier on PATH, since that is where those packages are. Not with sanitizers or the fuzzer (the
+# module is loaded into an uninstrumented interpreter).
+if(NOT IFACE_SANITIZE AND NOT IFACE_FUZZ)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+endif()
+if(pybind11_FOUND)
+  option(IFACE_PYTHON "Build the Python module (pybind11)" ON)
+else()
+  option(IFACE_PYTHON "Build the Python module (pybind11)" OFF)
+endif()
+if(IFACE_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "IFACE_PYTHON is ON but pybind11 / Python 3 with numpy was not found "
+                      "(apt-get install python3-pybind11 python3-dev python3-numpy)")
+endif()

@@ -10,6 +10,7 @@ IFACE_JOBS="${IFACE_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # chromium is the web browser the tests play glTF files in (through npm's playwright-core).
 IFACE_APT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git
+  python3-pybind11 python3-dev python3-numpy python3-pytest
   zlib1g-dev nlohmann-json3-dev libopenmesh-dev libtinygltf-dev libdraco-dev draco libeigen3-dev
   libstb-dev libmeshoptimizer-dev gltfpack
   libgtest-dev libgmock-dev libbenchmark-dev
