@@ -8,14 +8,11 @@
 
 #include "exporters/gltf/builder.h"
 #include "iface/rig/keys.h"
-#include "iface/rig/normals.h"
+#include "iface/rig/morph.h"
 
 namespace iface::gltf_detail {
 
 namespace {
-
-// Smallest normal change kept in a NORMAL target (normals are unit vectors). Unit: 1.
-constexpr float kNormalEpsilon = 1e-6f;
 
 std::vector<double> bounds(const std::vector<Vec3>& v, bool max) {
   Vec3 b = v.empty() ? Vec3{} : v[0];
@@ -122,51 +119,41 @@ bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOpt
   NodeKeys keys = computeNodeKeys(canon);
   const std::size_t ne = rig.expressions().size();
 
-  // The rig's point meshes by their Coordinate node, and each expression's offsets per mesh.
-  std::unordered_map<const Node*, std::uint32_t> mesh_of_coord;
-  for (std::uint32_t m = 0; m < rig.meshes().size(); ++m) {
-    if (rig.meshes()[m].is_normal) continue;
-    auto it = keys.by_key.find(rig.meshes()[m].key);
-    if (it != keys.by_key.end()) mesh_of_coord[it->second] = m;
-  }
-  std::vector<std::vector<const MeshDelta*>> delta_of(ne, std::vector<const MeshDelta*>(rig.meshes().size(), nullptr));
-  for (std::size_t e = 0; e < ne; ++e)
-    for (const MeshDelta& md : rig.expressions()[e].meshes) delta_of[e][md.mesh] = &md;
-
-  // Morph targets on every exported mesh whose points the rig moves (docs/gltf.md).
+  // Morph targets on every exported mesh whose points the rig moves (docs/gltf.md): the rig's own
+  // render meshes and sparse deltas (buildMorphTargets), matched to the exported shapes by the
+  // geometry node's key. Both build the triangles from the same node with the same options, so the
+  // vertices line up one to one; a count that differs is a bug, reported rather than exported wrong.
+  const MorphTargets morph = buildMorphTargets(rig);
+  std::unordered_map<std::string, const MorphMesh*> morph_of_geometry;
+  for (const MorphMesh& mm : morph.meshes) morph_of_geometry.emplace(mm.geometry_key, &mm);
   std::vector<int> morph_nodes;
   for (ShapeRecord& rec : b.shapes) {
-    if (!rec.coord) continue;
-    auto mi = mesh_of_coord.find(rec.coord);
-    if (mi == mesh_of_coord.end()) continue;
-    std::uint32_t m = mi->second;
-    bool moved = false;
-    for (std::size_t e = 0; e < ne; ++e) moved = moved || delta_of[e][m];
-    if (!moved) continue;
-    const std::vector<Vec3>& base_pts = rig.meshes()[m].points;
-    const TriMesh& tri = rec.tri;
+    if (!rec.coord || !rec.geometry) continue;
+    auto gk = keys.key_of.find(rec.geometry);
+    if (gk == keys.key_of.end()) continue;
+    auto mi = morph_of_geometry.find(gk->second);
+    if (mi == morph_of_geometry.end()) continue;
+    const MorphMesh& mm = *mi->second;
+    const std::size_t nv = rec.tri.positions.size();
+    if (mm.positions.size() != nv || mm.normals.size() != nv) {
+      sink.error(rec.geometry->loc, "internal: the morph targets of '" + mm.key + "' have " +
+                                        std::to_string(mm.positions.size()) + " vertices, the exported mesh " +
+                                        std::to_string(nv));
+      return false;
+    }
     tinygltf::Primitive& prim = b.model.meshes[static_cast<std::size_t>(rec.mesh)].primitives[0];
     // Base normals by the same computation as the posed ones (OpenMesh), so that unmoved vertices
     // get exactly zero normal deltas.
-    std::vector<Vec3> base_n = posedVertexNormals(*rec.geometry, tri, base_pts);
-    if (!opts.draco) overwrite(b, prim.attributes.at("NORMAL"), base_n);
+    if (!opts.draco) overwrite(b, prim.attributes.at("NORMAL"), mm.normals);
+    std::vector<const MorphTarget*> target_of(ne, nullptr);
+    for (const MorphTarget& t : mm.targets) target_of[t.expression] = &t;
     tinygltf::Value::Array names;
     for (std::size_t e = 0; e < ne; ++e) {
-      std::vector<Vec3> dpos(tri.positions.size()), dnrm(tri.positions.size());
-      if (const MeshDelta* md = delta_of[e][m]) {
-        std::vector<Vec3> offset_of(base_pts.size());
-        std::vector<Vec3> pts = base_pts;
-        for (std::size_t k = 0; k < md->indices.size(); ++k) {
-          offset_of[md->indices[k]] = md->offsets[k];
-          pts[md->indices[k]] += md->offsets[k];
-        }
-        for (std::size_t v = 0; v < tri.positions.size(); ++v)
-          if (tri.source_coord[v] < offset_of.size()) dpos[v] = offset_of[tri.source_coord[v]];
-        std::vector<Vec3> posed_n = posedVertexNormals(*rec.geometry, tri, pts);
-        for (std::size_t v = 0; v < dnrm.size(); ++v) {
-          Vec3 d = posed_n[v] - base_n[v];
-          if (std::fabs(d.x) > kNormalEpsilon || std::fabs(d.y) > kNormalEpsilon || std::fabs(d.z) > kNormalEpsilon) dnrm[v] = d;
-        }
+      // glTF wants every target of a mesh, dense in count: zeros plus the sparse deltas.
+      std::vector<Vec3> dpos(nv), dnrm(nv);
+      if (const MorphTarget* t = target_of[e]) {
+        for (std::size_t k = 0; k < t->positions.vertices.size(); ++k) dpos[t->positions.vertices[k]] = t->positions.deltas[k];
+        for (std::size_t k = 0; k < t->normals.vertices.size(); ++k) dnrm[t->normals.vertices[k]] = t->normals.deltas[k];
       }
       bool sp = false, sn = false;
       std::map<std::string, int> target;

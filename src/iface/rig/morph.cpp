@@ -56,6 +56,7 @@ MorphTargets buildMorphTargets(const FaceRig& rig) {
     MorphMesh mm;
     mm.key = rig.meshes()[m].key;
     mm.rig_mesh = m;
+    if (auto k = keys.key_of.find(d.geometry); k != keys.key_of.end()) mm.geometry_key = k->second;
     mm.world = d.world.m;
     mm.positions = tri.positions;
     // Canonical normals by the same computation as the posed ones, so unmoved vertices get

@@ -33,6 +33,7 @@ struct MorphTarget {
 struct MorphMesh {
   std::string key;                 // the rig mesh (its Coordinate's key, docs/rig.md)
   std::uint32_t rig_mesh = 0;      // index into FaceRig::meshes()
+  std::string geometry_key;        // the IndexedFaceSet's key (several may share one Coordinate)
   std::array<float, 16> world{};   // canonical local-to-world matrix, column-major (m[col * 4 + row])
   std::vector<Vec3> positions;     // canonical, per render vertex
   std::vector<Vec3> normals;       // canonical, unit, per render vertex (clause 6.23 creaseAngle)
