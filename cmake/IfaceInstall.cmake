@@ -38,7 +38,9 @@ if(IFACE_WITH_GLTF)
   install(EXPORT InterFaceGltfTargets NAMESPACE InterFace:: DESTINATION ${IFACE_CMAKE_DIR})
 endif()
 
-install(TARGETS iface RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET iface)
+  install(TARGETS iface RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 # Headers: the in-tree include paths ("iface/<module>/x.h", "parsers/...", "exporters/...") all
 # resolve under include/ and include/iface/ (both are on the exported include path), so the

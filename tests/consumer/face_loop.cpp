@@ -1,9 +1,12 @@
 // An engine's frame loop on the installed InterFace package: load a rig and an animation, then per
-// frame advance the runtime, pose the face and use the posed points. It checks what it gets
-// against its own sum of the rig's offsets (paper section 3: the posed face is the canonical face
-// plus each expression's offsets times its weight) and exits non-zero on any disagreement.
+// frame advance the runtime, pose the face and use the posed points, and blend the morph targets
+// as an engine's vertex stage would. It checks what it gets against its own sum of the rig's
+// offsets (paper section 3: the posed face is the canonical face plus each expression's offsets
+// times its weight), the blended render vertices against the posed points they came from, and
+// exits non-zero on any disagreement.
 //
 //   face_loop RIG EXPRESSIONS.set SCRIPT ACTIONS.act...
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -12,6 +15,7 @@
 
 #include "iface/anim/runtime.h"
 #include "iface/base/version.h"
+#include "iface/rig/morph.h"
 #include "iface/rig/rig.h"
 #include "parsers/anim/load.h"
 
@@ -45,6 +49,13 @@ int main(int argc, char** argv) {
   // The frame loop: 30 frames a second for 20 seconds. Unit of dt: seconds.
   constexpr double kDt = 1.0 / 30.0;
   constexpr int kFrames = 600;
+  const iface::MorphTargets targets = iface::buildMorphTargets(*rig);
+  if (targets.meshes.empty()) {
+    std::fprintf(stderr, "face_loop: no morph targets\n");
+    return 1;
+  }
+  std::vector<iface::Vec3> positions, normals;
+  double worst_blend = 0;  // blended render vertex vs. posed point, in scene units
   iface::PosedRig posed;
   std::size_t frames_moving = 0, checked_points = 0;
   double worst = 0;  // largest disagreement with the hand sum, in scene units
@@ -75,12 +86,28 @@ int main(int argc, char** argv) {
       }
     }
     frames_moving += moving ? 1 : 0;
+    for (const iface::MorphMesh& mm : targets.meshes) {
+      iface::blendMorphMesh(mm, w, positions, normals);
+      for (std::size_t v = 0; v < positions.size(); ++v) {
+        const iface::Vec3& p = posed.points[mm.rig_mesh][mm.source_point[v]];
+        worst_blend = std::max<double>(worst_blend, std::fabs(positions[v].x - p.x) + std::fabs(positions[v].y - p.y) +
+                                                        std::fabs(positions[v].z - p.z));
+        const float len = std::sqrt(normals[v].x * normals[v].x + normals[v].y * normals[v].y + normals[v].z * normals[v].z);
+        if (std::fabs(len - 1.0f) > 1e-4f) {
+          std::fprintf(stderr, "face_loop: frame %d: a blended normal of length %g\n", frame, len);
+          return 1;
+        }
+      }
+    }
   }
+  std::size_t render_vertices = 0;
+  for (const iface::MorphMesh& mm : targets.meshes) render_vertices += mm.positions.size();
   std::printf("face_loop: InterFace %s, %d frames, %zu expressions, %zu points checked, %zu frames with the face "
-              "moved, worst disagreement %.3g\n",
-              iface::kVersionString, kFrames, rig->expressions().size(), checked_points, frames_moving, worst);
+              "moved, worst disagreement %.3g; %zu morph meshes, %zu render vertices, worst blend disagreement %.3g\n",
+              iface::kVersionString, kFrames, rig->expressions().size(), checked_points, frames_moving, worst,
+              targets.meshes.size(), render_vertices, worst_blend);
   // Sums in another order differ by float rounding only. Unit: scene units (the head is ~250 wide).
-  if (worst > 1e-3) return 1;
+  if (worst > 1e-3 || worst_blend > 1e-3) return 1;
   // The demo script starts breathing and blinking at 0: the face moves in most frames.
   if (frames_moving < kFrames / 2) return 1;
   return 0;
