@@ -14,6 +14,38 @@ set(IFACE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/InterFace)
 get_property(_core GLOBAL PROPERTY IFACE_EXPORTED_core)
 get_property(_gltf GLOBAL PROPERTY IFACE_EXPORTED_gltf)
 
+# A library is installed when everything it links is known to the package: another installed
+# library, or a third-party target that InterFaceConfig.cmake finds. One that links anything else
+# (a new dependency the config file does not know yet) is left out with a message, with the
+# libraries that depend on it, rather than installing a package that cannot be used.
+set(_iface_known_deps ZLIB::ZLIB Threads::Threads nlohmann_json::nlohmann_json PkgConfig::STB iface_openmesh)
+if(IFACE_WITH_GLTF)
+  list(APPEND _iface_known_deps iface_tinygltf draco::draco Eigen3::Eigen meshoptimizer::meshoptimizer)
+endif()
+function(_iface_installable out_var)
+  set(_ok ${ARGN})
+  set(_changed TRUE)
+  while(_changed)
+    set(_changed FALSE)
+    foreach(_lib IN LISTS _ok)
+      get_target_property(_deps ${_lib} LINK_LIBRARIES)
+      foreach(_dep IN LISTS _deps)
+        if(_dep MATCHES "^\\$<BUILD_INTERFACE:" OR _dep IN_LIST _ok OR _dep IN_LIST _iface_known_deps)
+          continue()
+        endif()
+        message(STATUS "InterFace package: ${_lib} is not installed (it links ${_dep}, which the package does not provide)")
+        list(REMOVE_ITEM _ok ${_lib})
+        set(_changed TRUE)
+        break()
+      endforeach()
+    endforeach()
+  endwhile()
+  set(${out_var} ${_ok} PARENT_SCOPE)
+endfunction()
+_iface_installable(_core ${_core})
+_iface_installable(_gltf ${_core} ${_gltf})
+list(REMOVE_ITEM _gltf ${_core})
+
 # Aggregates.
 add_library(iface_package_core INTERFACE)
 target_link_libraries(iface_package_core INTERFACE ${_core})
