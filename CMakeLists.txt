@@ -23,8 +23,11 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(IfaceWarnings)
 include(IfaceDependencies)
 
-# Every project target includes from the repository root (parsers/, exporters/) and from src/.
-set(IFACE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+# Every project target includes from the repository root (parsers/, exporters/), from src/ and
+# from the generated headers (iface/base/version.h: the version above is its one source).
+set(IFACE_GENERATED_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(src/iface/base/version.h.in ${IFACE_GENERATED_INCLUDE_DIR}/iface/base/version.h @ONLY)
+set(IFACE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${IFACE_GENERATED_INCLUDE_DIR})
 
 add_subdirectory(src)
 add_subdirectory(parsers)
@@ -34,6 +37,9 @@ if(IFACE_WASM AND IFACE_WITH_GLTF AND NOT IFACE_SANITIZE AND NOT IFACE_FUZZ)
   add_subdirectory(web)
 endif()
 add_subdirectory(samples)
+if(IFACE_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(IFACE_TESTS)
   enable_testing()
@@ -45,3 +51,4 @@ endif()
 if(IFACE_FUZZ)
   add_subdirectory(fuzz)
 endif()
+include(IfaceInstall)
