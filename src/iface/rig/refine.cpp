@@ -1,5 +1,6 @@
 #include "iface/rig/refine.h"
 
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <unordered_map>
@@ -173,6 +174,21 @@ std::unique_ptr<FaceRig> refineRig(const FaceRig& rig, const RefineOptions& opts
   for (Node* s : sets)
     for (const char* f : {"coord", "color", "texCoord"})
       if (const Node* c = s->child(f)) ++uses[c];
+  // Bounded output: each step multiplies the faces by about 4 (Loop: 4 per triangle; Catmull-
+  // Clark: one quad per corner), and every expression is refined at the full size. Unit: faces.
+  constexpr double kMaxRefinedFaces = 4e6;
+  double predicted = 0;
+  for (Node* ifs : sets) {
+    double corners = 0;
+    for (std::int32_t i : ifs->value("coordIndex").ints()) corners += i >= 0 ? 1 : 0;
+    predicted += corners * std::pow(4.0, opts.levels);  // at least the faces Loop or Catmull-Clark make
+  }
+  if (predicted / 3 > kMaxRefinedFaces) {
+    sink.error({}, "refine: " + std::to_string(opts.levels) + " step(s) would make about " +
+                       std::to_string(static_cast<long long>(predicted / 3)) + " faces (the limit is " +
+                       std::to_string(static_cast<long long>(kMaxRefinedFaces)) + "); use fewer steps");
+    return nullptr;
+  }
   std::vector<Plan> plans;
   for (std::size_t i = 0; i < sets.size(); ++i) {
     Node* ifs = sets[i];
