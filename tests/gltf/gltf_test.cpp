@@ -194,6 +194,99 @@ TEST(Gltf, VertexSplitByCreaseAndColors) {
   EXPECT_EQ(e.model.materials[0].pbrMetallicRoughness.baseColorFactor[0], 1.0);
 }
 
+// A float VEC3 accessor read densely, sparse substitutions applied (glTF 2.0 3.6.2.3).
+std::vector<float> readVec3(const tinygltf::Model& m, int accessor) {
+  const auto& a = m.accessors[static_cast<std::size_t>(accessor)];
+  std::vector<float> out(a.count * 3, 0.0f);
+  if (a.bufferView >= 0) out = read<float>(m, accessor);
+  if (a.sparse.isSparse) {
+    auto view = [&](int v, int offset) {
+      const auto& bv = m.bufferViews[static_cast<std::size_t>(v)];
+      return m.buffers[static_cast<std::size_t>(bv.buffer)].data.data() + bv.byteOffset + static_cast<std::size_t>(offset);
+    };
+    const unsigned char* idx = view(a.sparse.indices.bufferView, a.sparse.indices.byteOffset);
+    const unsigned char* val = view(a.sparse.values.bufferView, a.sparse.values.byteOffset);
+    for (int k = 0; k < a.sparse.count; ++k) {
+      std::uint32_t i = 0;
+      if (a.sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+        std::uint16_t s16;
+        std::memcpy(&s16, idx + 2 * k, 2);
+        i = s16;
+      } else if (a.sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) {
+        i = idx[k];
+      } else {
+        std::memcpy(&i, idx + 4 * k, 4);
+      }
+      std::memcpy(&out[3 * i], val + 12 * k, 12);
+    }
+  }
+  return out;
+}
+
+TEST(Gltf, RigNormalsAreTheStaticNormalsAndUnmovedVerticesHaveZeroDeltas) {
+  // A smooth 5 x 5 grid in z = 0 (creaseAngle 3); the expression raises the centre point (2, 2).
+  auto grid = [](float lift) {
+    std::string pts, idx;
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 5; ++i)
+        pts += std::to_string(i) + " " + std::to_string(j) + " " + ((i == 2 && j == 2) ? std::to_string(lift) : "0") + ", ";
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) {
+        int a = j * 5 + i;
+        idx += std::to_string(a) + " " + std::to_string(a + 1) + " " + std::to_string(a + 6) + " " + std::to_string(a + 5) + " -1 ";
+      }
+    return "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { creaseAngle 3 coord DEF G Coordinate { point [ " + pts +
+           " ] } coordIndex [ " + idx + " ] } }\n";
+  };
+  auto canon = test::parse(grid(0), {}, "canonical.wrl");
+  auto up = test::parse(grid(0.5f), {}, "up.wrl");
+  DiagnosticSink sink;
+  auto rig = FaceRig::extract(*canon.scene, {"up"}, {up.scene.get()}, ExtractOptions{}, sink);
+  ASSERT_TRUE(rig) << sink.formatAll();
+  std::string bytes;
+  GltfReport report;
+  ASSERT_TRUE(rigToGltf(*rig, nullptr, GltfOptions{}, bytes, &report, sink)) << sink.formatAll();
+  tinygltf::Model model;
+  tinygltf::TinyGLTF io;
+  std::string err, warn;
+  ASSERT_TRUE(io.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                      static_cast<unsigned>(bytes.size())))
+      << err;
+  auto flat = convert(grid(0));
+  const auto& prim = model.meshes[0].primitives[0];
+  // The base NORMAL of the rig's export is the static conversion's, bit for bit (one computation).
+  EXPECT_EQ(readVec3(model, prim.attributes.at("NORMAL")), readVec3(flat.model, flat.model.meshes[0].primitives[0].attributes.at("NORMAL")));
+  ASSERT_EQ(prim.targets.size(), 1u);
+  const auto pos = readVec3(model, prim.attributes.at("POSITION"));
+  const auto base = readVec3(model, prim.attributes.at("NORMAL"));
+  const auto dn = readVec3(model, prim.targets[0].at("NORMAL"));
+  std::size_t moved = 0;
+  for (std::size_t v = 0; v < pos.size() / 3; ++v) {
+    const float x = pos[3 * v], y = pos[3 * v + 1];
+    // Only the faces around (2, 2) tilt: points at least two steps away keep their normal exactly.
+    if (std::fabs(x - 2) >= 2 || std::fabs(y - 2) >= 2) {
+      EXPECT_EQ(dn[3 * v], 0.0f);
+      EXPECT_EQ(dn[3 * v + 1], 0.0f);
+      EXPECT_EQ(dn[3 * v + 2], 0.0f);
+      continue;
+    }
+    Vec3 n(base[3 * v] + dn[3 * v], base[3 * v + 1] + dn[3 * v + 1], base[3 * v + 2] + dn[3 * v + 2]);
+    EXPECT_NEAR(length(n), 1.0f, 1e-5f);
+    // A point beside the raised centre leans away from it; the centre stays upright by symmetry.
+    if (x > 2.5f) {
+      EXPECT_GT(n.x, 0.05f);
+    }
+    if (x < 1.5f) {
+      EXPECT_LT(n.x, -0.05f);
+    }
+    if (std::fabs(x - 2) < 0.5f && std::fabs(y - 2) < 0.5f) {
+      EXPECT_NEAR(n.z, 1.0f, 1e-6f);
+    }
+    moved += std::fabs(dn[3 * v]) + std::fabs(dn[3 * v + 1]) > 0;
+  }
+  EXPECT_EQ(moved, 8u);  // the eight neighbours of the centre
+}
+
 TEST(Gltf, LightsAndViewpoints) {
   auto e = convert("DEF Sun DirectionalLight { direction 0 -1 0 color 1 0.5 0 }\nViewpoint { position 0 1 5 fieldOfView 0.6 }\n");
   ASSERT_EQ(e.model.lights.size(), 1u);
