@@ -120,6 +120,8 @@ int runSheet(int argc, char** argv) {
   }
   std::string dir = std::filesystem::path(input).parent_path().string();
   ro.base_dir = dir.empty() ? "." : dir;
+  // Every tile shows the same textures: decode them once for the sheet.
+  ro.textures = std::make_shared<TextureCache>(ro.base_dir);
 
   Image sheet(static_cast<int>(sheet_w), static_cast<int>(sheet_h), kSheetColor);
   DiagnosticSink rsink;

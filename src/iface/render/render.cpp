@@ -137,7 +137,7 @@ struct Prepared {
 
 struct PreparedScene {
   std::unique_ptr<Scene> expanded;
-  std::unique_ptr<TextureCache> textures;  // owns the textures the surfaces point at
+  std::shared_ptr<TextureCache> textures;  // owns the textures the surfaces point at
   SceneEnv env;
   std::vector<Prepared> items;
   Bounds bounds;
@@ -177,9 +177,15 @@ std::string baseDirOf(const Scene& scene, const RenderOptions& opts) {
 }
 
 // Expands, flattens and triangulates. Textures are loaded only when `base_dir` is given.
-PreparedScene prepare(const Scene& scene, const std::string& base_dir, DiagnosticSink& sink) {
+PreparedScene prepare(const Scene& scene, const std::string& base_dir, DiagnosticSink& sink,
+                      std::shared_ptr<TextureCache> shared = nullptr) {
   PreparedScene ps;
-  if (!base_dir.empty()) ps.textures = std::make_unique<TextureCache>(base_dir);
+  if (shared) {
+    shared->forgetNodes();  // this scene's nodes are new; its files may be decoded already
+    ps.textures = std::move(shared);
+  } else if (!base_dir.empty()) {
+    ps.textures = std::make_shared<TextureCache>(base_dir);
+  }
   ps.expanded = expandPrototypes(scene, sink);
   const Scene& s = ps.expanded ? *ps.expanded : scene;
   std::vector<DrawItem> shapes;
@@ -648,7 +654,7 @@ Image renderScene(const Scene& scene, const RenderOptions& opts, DiagnosticSink&
   const int ss = std::clamp(opts.supersample, 1, 8);
   const int sw = width * ss, sh = height * ss;
 
-  PreparedScene ps = prepare(scene, baseDirOf(scene, opts), sink);
+  PreparedScene ps = prepare(scene, baseDirOf(scene, opts), sink, opts.textures);
   if (ps.env.other_lights)
     sink.note({}, "PointLight and SpotLight are not drawn by the preview renderer (DirectionalLights are)");
   const Camera cam = cameraForPrepared(ps, opts, sink);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +16,7 @@
 #include "iface/base/diagnostics.h"
 #include "iface/base/math.h"
 #include "iface/render/image.h"
+#include "iface/render/texture.h"
 #include "iface/scene/node.h"
 
 namespace iface {
@@ -74,6 +76,9 @@ struct RenderOptions {
   // Directory against which relative texture urls are resolved; when empty, the directory of the
   // scene's file (Scene::file).
   std::string base_dir;
+  // When set, textures come from this cache (and stay decoded in it for the next render): a
+  // contact sheet decodes each image once instead of once per tile.
+  std::shared_ptr<TextureCache> textures;
   // Called with the fraction done (0..1) while drawing; may be empty.
   std::function<void(double)> progress;
 };

@@ -48,6 +48,11 @@ class TextureCache {
   explicit TextureCache(std::string base_dir) : base_dir_(std::move(base_dir)) {}
   // The texture of an ImageTexture or PixelTexture node, or nullptr when there is none to draw.
   const Texture* get(const Node& texture_node, DiagnosticSink& sink);
+  // Forgets the texture nodes seen so far but keeps the decoded files: a cache shared by several
+  // renders (a contact sheet's tiles, each a new scene) decodes every file once.
+  void forgetNodes() { nodes_.clear(); }
+  // Image files decoded so far (read attempts, failed ones included).
+  std::size_t filesDecoded() const { return files_.size(); }
 
  private:
   std::string base_dir_;

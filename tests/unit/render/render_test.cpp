@@ -212,6 +212,32 @@ TEST(Render, ImageTextureUrlResolvesNextToTheSceneFile) {
   EXPECT_EQ(img.at(1, 1), (Rgba{10, 200, 30, 255}));
 }
 
+TEST(Render, SharedTextureCacheDecodesEachFileOnce) {
+  // Two scenes (as a contact sheet's tiles are) with the same ImageTexture: one shared cache reads
+  // the file once, and both pictures are what a render with its own cache draws.
+  std::string dir = test::tempDir("render-shared-texture");
+  Image tex(1, 1);
+  tex.set(0, 0, {200, 40, 90, 255});
+  ASSERT_EQ(tex.savePng(dir + "/pink.png"), "");
+  const std::string text = std::string(test::kHeader) + square(1, 0, "texture ImageTexture { url \"pink.png\" }",
+                                                               "texCoord TextureCoordinate { point [ 0 0, 1 0, 1 1, 0 1 ] }");
+  test::writeText(dir + "/scene.wrl", text);
+  DiagnosticSink sink;
+  auto a = parseVrmlFile(dir + "/scene.wrl", {}, sink);
+  auto b = parseVrmlFile(dir + "/scene.wrl", {}, sink);
+  ASSERT_FALSE(sink.hasErrors());
+  RenderOptions own = plain(4, 4);
+  own.camera = frontCamera(1, kHalfPi);
+  RenderOptions shared = own;
+  shared.textures = std::make_shared<TextureCache>(dir);
+  Image expect = renderScene(*a, own, sink);
+  EXPECT_EQ(expect.at(1, 1), (Rgba{200, 40, 90, 255}));
+  EXPECT_EQ(renderScene(*a, shared, sink).rgba, expect.rgba);
+  EXPECT_EQ(renderScene(*b, shared, sink).rgba, expect.rgba);
+  EXPECT_EQ(shared.textures->filesDecoded(), 1u);
+  EXPECT_EQ(sink.warningCount(), 0u);
+}
+
 TEST(Render, MissingTextureIsAWarningAndDrawsTheMaterial) {
   DiagnosticSink sink;
   RenderOptions o = plain(4, 4);
