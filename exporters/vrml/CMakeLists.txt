@@ -4,5 +4,5 @@ iface_add_library(iface_vrml_writer
 
 # Baking animations into VRML97 interpolators.
 iface_add_library(iface_vrml_bake
-  SOURCES bake.cpp
+  SOURCES bake.cpp sound.cpp
   DEPS iface_rig iface_anim iface_bake iface_vrml_writer)

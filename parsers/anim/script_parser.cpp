@@ -25,6 +25,13 @@ struct Context {
   std::vector<std::string> stack;                      // the files being read, outermost first
 };
 
+// A path relative to the directory of the file that names it (absolute paths stay as they are).
+std::string resolveBeside(const std::string& path, const std::string& file) {
+  if (path.empty() || path[0] == '/') return path;
+  std::size_t slash = file.find_last_of('/');
+  return slash == std::string::npos ? path : file.substr(0, slash + 1) + path;
+}
+
 class ScriptParser {
  public:
   ScriptParser(Context& ctx, std::string_view src, const std::string& file_name, bool live, std::uint32_t first_line,
@@ -223,6 +230,12 @@ class ScriptParser {
         } else if (opt.isName("speed")) {
           lex_.next();
           if (!expectNumber(c.value, c.value_loc, "a speed after 'speed' (1 = normal)")) return false;
+        } else if (opt.isName("sound")) {
+          Token kw = lex_.next();
+          std::optional<Token> path = lex_.rawWord();
+          if (!path || path->text.empty()) return error(kw.loc, "expected a sound file after 'sound'");
+          c.sound = resolveBeside(std::string(path->text), file_name_);
+          c.sound_loc = path->loc;
         } else {
           break;
         }

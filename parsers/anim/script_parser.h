@@ -6,7 +6,7 @@
 //   seed N                                seed of the random curves (an unsigned integer)
 //   end T                                 the scene's length, seconds
 //   include PATH                          = at 0 include PATH
-//   at TIME start ACTION in GROUP [loop] [speed S]
+//   at TIME start ACTION in GROUP [loop] [speed S] [sound PATH]   (PATH relative to this file)
 //   at TIME stop ACTION                   interrupt: fade out from the current level
 //   at TIME alpha GROUP A [over D]        set (or ramp over D seconds) a group's alpha
 //   at TIME order GROUP GROUP ...         reorder the listed groups among their places

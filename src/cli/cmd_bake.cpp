@@ -3,12 +3,15 @@
 #include <cstdio>
 
 #include "cli/anim_common.h"
+#include "cli/bake_sound.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "exporters/vrml/bake.h"
+#include "exporters/vrml/sound.h"
 #include "exporters/vrml/writer.h"
 #if IFACE_HAVE_GLTF
 #include "cli/gltf_common.h"
+#include "exporters/gltf/sound.h"
 #endif
 
 namespace iface::cli {
@@ -44,7 +47,10 @@ int runBake(int argc, char** argv) {
             "rigid changes node rotation/translation/scale channels (docs/gltf.md).\n"
             ".wrl: the canonical face with a TimeSensor, a CoordinateInterpolator per moving mesh (a\n"
             "NormalInterpolator for explicit normals), Orientation/Position interpolators for moving\n"
-            "transforms and the ROUTEs between them: a file any VRML97 browser plays (docs/vrml-bake.md).",
+            "transforms and the ROUTEs between them: a file any VRML97 browser plays (docs/vrml-bake.md).\n"
+            "Sounds the script starts (`start ACTION in GROUP sound FILE`) are mixed into OUT.wav beside the\n"
+            "output: .wrl plays it with an AudioClip started by the same TimeSensor; .glb names it in its\n"
+            "animation's extras (docs/lipsync.md, docs/gltf.md).",
             opts);
   if (!args.parse(argc, argv)) return kExitUsage;
   if (args.helpRequested()) return kExitOk;
@@ -71,6 +77,8 @@ int runBake(int argc, char** argv) {
   bool usage = false;
   if (!loadAnimationInputs(args, true, in, &usage)) return usage ? kExitUsage : kExitError;
   anim::WeightTimeline tl = timelineFor(in);
+  BakeSound sound;  // the script's sounds, mixed (start ... sound FILE)
+  if (!prepareBakeSound(in, tl, out, sound, args.has("--quiet"))) return kExitError;
   DiagnosticSink sink;
   if (to_vrml) {
     VrmlBakeOptions vo;
@@ -79,8 +87,9 @@ int runBake(int argc, char** argv) {
     if (tolerance) vo.tolerance = *tolerance;
     VrmlBakeReport report;
     auto scene = bakeToVrml(*in.rig, tl, vo, &report, sink);
+    if (scene && !sound.uri.empty()) addVrmlSoundtrack(*scene, sound.uri, "the scene's sound", sink);
     printDiagnostics(sink, args.has("--quiet"));
-    if (!scene) return kExitError;
+    if (!scene || sink.hasErrors() || !writeBakeSound(sound)) return kExitError;
     std::string text = writeVrml(*scene);
     if (!writeOutput(out, text, "bake")) return kExitError;
     std::fprintf(stderr, "iface bake: %zu frames -> %zu interpolators with %zu keys (tolerance %g scene units)%s -> %s (%zu bytes)\n",
@@ -92,8 +101,9 @@ int runBake(int argc, char** argv) {
   GltfReport report;
   std::string bytes;
   bool ok = rigToGltf(*in.rig, &tl, go, bytes, &report, sink);
+  if (ok && !sound.uri.empty()) ok = addGltfSoundtrack(bytes, sound.uri, sound.duration, sink);
   printDiagnostics(sink, args.has("--quiet"));
-  if (!ok || sink.hasErrors()) return kExitError;
+  if (!ok || sink.hasErrors() || !writeBakeSound(sound)) return kExitError;
   if (!writeOutput(out, bytes, "bake")) return kExitError;
   printGltfReport(report, out, "bake");
 #endif

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -465,6 +466,63 @@ TEST_F(Lipsync, BadCueFiles) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(tsvShapes(test::readText(dir_ + "/p.tsv")), "ADAF");
   EXPECT_EQ(test::readText(dir_ + "/p.tsv"), test::readText(dir_ + "/q.tsv"));
+}
+
+// A scene script starts the sound with the action; `iface bake` mixes it into OUT.wav at its time
+// and references it from the .wrl (AudioClip started by the TimeSensor) and the .glb (extras).
+TEST_F(Lipsync, SoundTravelsWithTheBake) {
+  REQUIRE_SPEECH_TOOLS();
+  // A 1 s tone at 0.5 s into a 3 s scene; the action from cues (no recognition needed).
+  ASSERT_EQ(run("sox -n -r 22050 -c 1 -b 16 " + dir_ + "/tone.wav synth 1 sine 440 vol 0.5").status, 0);
+  test::writeText(dir_ + "/tone.tsv", "0\tX\n0.2\tD\n0.6\tA\n0.8\tX\n");
+  auto r = run(test::ifaceBinary() + " lipsync " + dir_ + "/tone.tsv -o " + dir_ + "/tone.act --shapes " + shapes_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  test::writeText(dir_ + "/s.script", "group lips alpha 0\nend 3\nat 0.5 start Say in lips sound tone.wav\n");
+  std::string bake = test::ifaceBinary() + " bake " + rig_ + " --actions " + dir_ + "/tone.act --script " + dir_ + "/s.script --fps 30";
+  r = run(bake + " -o " + dir_ + "/x.wrl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The soundtrack: as long as the cycle (90 frames at 30 fps: 3 s), silent before 0.5 s, the tone
+  // (peak 0.5) from 0.5 to 1.5 s, silent after.
+  auto dur = run("soxi -D " + dir_ + "/x.wav");
+  ASSERT_EQ(dur.status, 0) << dur.err;
+  EXPECT_NEAR(std::stod(dur.out), 3.0, 1e-3);
+  auto peak = [&](double from, double len) {
+    auto p = run("sox " + dir_ + "/x.wav -n trim " + std::to_string(from) + " " + std::to_string(len) + " stat 2>&1 | grep 'Maximum amplitude'");
+    return std::stod(p.out.substr(p.out.find(':') + 1));
+  };
+  EXPECT_LT(peak(0, 0.49), 0.001);
+  EXPECT_NEAR(peak(0.55, 0.9), 0.5, 0.02);
+  EXPECT_LT(peak(1.51, 1.4), 0.001);
+  std::string wrl = test::readText(dir_ + "/x.wrl");
+  EXPECT_THAT(wrl, ::testing::HasSubstr("source DEF IFACE_Sound AudioClip {\n    url [ \"x.wav\" ]"));
+  EXPECT_THAT(wrl, ::testing::HasSubstr("ROUTE IFACE_Clock.cycleTime TO IFACE_Sound.set_startTime"));
+  if (run("command -v tovrmlx3d >/dev/null").status == 0) {
+    auto t = run("tovrmlx3d " + dir_ + "/x.wrl");
+    EXPECT_EQ(t.err.find("Warning"), std::string::npos) << t.err;
+  }
+  r = run(bake + " -o " + dir_ + "/y.glb");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::string glb = test::readText(dir_ + "/y.glb");
+  ASSERT_GT(glb.size(), 20u);
+  std::uint32_t n = 0;
+  std::memcpy(&n, glb.data() + 12, 4);
+  auto j = nlohmann::json::parse(glb.substr(20, n));
+  ASSERT_FALSE(j["animations"].empty());
+  EXPECT_EQ(j["animations"][0]["extras"]["sound"]["uri"], "y.wav");
+  EXPECT_EQ(j["animations"][0]["extras"]["sound"]["mimeType"], "audio/wav");
+  EXPECT_NEAR(j["animations"][0]["extras"]["sound"]["duration"].get<double>(), 3.0, 1e-9);
+  EXPECT_EQ(run("test -s " + dir_ + "/y.wav").status, 0);
+  // A sound that cannot be read: an error naming it; nothing written.
+  test::writeText(dir_ + "/bad.script", "group lips alpha 0\nat 0 start Say in lips sound nothing.wav\n");
+  r = run(test::ifaceBinary() + " bake " + rig_ + " --actions " + dir_ + "/tone.act --script " + dir_ + "/bad.script -o " + dir_ + "/z.glb");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_THAT(r.err, ::testing::HasSubstr(dir_ + "/nothing.wav: error: cannot read the audio file"));
+  EXPECT_NE(run("test -e " + dir_ + "/z.glb").status, 0);
+  // `sound` needs a file: an error at its place.
+  test::writeText(dir_ + "/bad2.script", "group lips alpha 0\nat 0 start Say in lips sound\n");
+  r = run(test::ifaceBinary() + " weights " + rig_ + " --actions " + dir_ + "/tone.act --script " + dir_ + "/bad2.script --csv");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("bad2.script:2:24: error: expected a sound file after 'sound'"));
 }
 
 }  // namespace

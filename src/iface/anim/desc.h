@@ -99,6 +99,11 @@ struct CommandDesc {
   double over = 0.0;  // alpha: the ramp's duration. Unit: seconds.
   SourceLoc over_loc;
   bool loop = false;                // start: restart the action each time it ends
+  // start ... sound PATH: a sound that starts with the action (speech with its lip sync). The
+  // path as resolved against the directory of the file that wrote it. The animator plays no
+  // sound; exporters carry it (docs/lipsync.md).
+  std::string sound;
+  SourceLoc sound_loc;
   std::vector<std::string> groups;  // order
   std::vector<SourceLoc> group_locs;
 };

@@ -70,6 +70,7 @@ std::optional<Script> compileScript(const ScriptDesc& desc, const ActionLibrary&
     c.value = d.value;
     c.over = d.over;
     c.loop = d.loop;
+    c.sound = d.sound;
     c.loc = d.loc;
     bool ok = checkNonNegative(d.time, d.loc, "a command's time");
     switch (d.kind) {
@@ -80,6 +81,10 @@ std::optional<Script> compileScript(const ScriptDesc& desc, const ActionLibrary&
         ok &= checkNonNegative(d.value, d.value_loc.valid() ? d.value_loc : d.loc, "speed");
         if (a) c.action = *a;
         if (g) c.group = *g;
+        if (!d.sound.empty() && d.loop)
+          sink.warning(d.sound_loc, "the sound plays once, when the action starts, not on every loop");
+        if (!d.sound.empty() && d.value != 1.0)
+          sink.warning(d.sound_loc, "the sound plays at its own speed, not at the action's speed " + formatDouble(d.value));
         if (a && d.loop) {
           double len = library[*a].length();
           if (!(std::isfinite(len) && len > 0)) {
@@ -137,6 +142,15 @@ std::optional<Script> compileScript(const ScriptDesc& desc, const ActionLibrary&
   }
   if (sink.errorCount() != errors_before) return std::nullopt;
   return script;
+}
+
+std::vector<SoundCue> soundCues(const Script& script, const ActionLibrary& library) {
+  std::vector<SoundCue> out;
+  for (const Command& c : script.commands)
+    if (c.kind == CommandKind::kStart && c.base == TimeBase::kStart && !c.sound.empty())
+      out.push_back({c.time, c.sound, library[c.action].name(), c.loc});
+  std::stable_sort(out.begin(), out.end(), [](const SoundCue& a, const SoundCue& b) { return a.time < b.time; });
+  return out;
 }
 
 double naturalDuration(const Script& script, const ActionLibrary& library) {

@@ -24,6 +24,7 @@ struct Command {
   double value = 1.0;                 // alpha: target alpha in [0, 1]; start, speed: clock rate >= 0
   double over = 0.0;                  // alpha: ramp duration. Unit: seconds.
   bool loop = false;                  // start
+  std::string sound;                  // start: a sound file that starts with the action ("" for none)
   std::vector<std::uint32_t> groups;  // order: distinct group indices
   SourceLoc loc;
 };
@@ -49,6 +50,17 @@ struct Script {
 // group declared twice. Reports every problem at its place and returns nullopt if there was one.
 std::optional<Script> compileScript(const ScriptDesc& desc, const ActionLibrary& library, DiagnosticSink& sink,
                                     std::span<const std::string> known_groups = {});
+
+// A sound the script starts (`start ACTION in GROUP sound PATH`), for exporters: the animator
+// itself plays no sound.
+struct SoundCue {
+  double time = 0.0;  // Unit: seconds from the start of the scene.
+  std::string path;   // resolved against the directory of the script that named it
+  std::string action; // the action it starts with
+  SourceLoc loc;
+};
+// The sounds of the script's commands based on the start of the scene, in time order.
+std::vector<SoundCue> soundCues(const Script& script, const ActionLibrary& library);
 
 // How long the scene lasts when nobody says: the script's `end` if it has one, otherwise the
 // latest moment a command is known to finish: its time, plus the length / speed of a started

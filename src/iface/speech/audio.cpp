@@ -220,6 +220,33 @@ Result<RawAudio> loadAudioRaw(const std::string& path) {
   return r;
 }
 
+Result<RawAudio> mixSoundtrack(const std::vector<SoundPlacement>& sounds, double duration, DiagnosticSink& sink) {
+  std::vector<RawAudio> inputs;
+  int rate = 0;
+  for (const SoundPlacement& s : sounds) {
+    Result<RawAudio> a = loadAudioRaw(s.path);
+    if (!a) return Result<RawAudio>::failure(a.error());
+    rate = std::max(rate, a->rate);
+    inputs.push_back(std::move(*a));
+  }
+  // Unit: hertz (48 kHz is what web audio runs at; higher rates carry nothing for speech).
+  rate = std::min(std::max(rate, 8000), 48000);
+  RawAudio mix;
+  mix.rate = rate;
+  mix.samples.assign(static_cast<std::size_t>(std::llround(duration * rate)), 0.0f);
+  for (std::size_t i = 0; i < sounds.size(); ++i) {
+    std::vector<float> x = resample(inputs[i].samples, inputs[i].rate, rate);
+    std::size_t at = static_cast<std::size_t>(std::llround(sounds[i].time * rate));
+    std::size_t fits = at < mix.samples.size() ? mix.samples.size() - at : 0;
+    if (x.size() > fits)
+      sink.warning(sounds[i].loc, "the sound '" + sounds[i].path + "' runs " +
+                                      std::to_string(double(x.size() - fits) / rate) +
+                                      " s past the end of the scene and is cut there");
+    for (std::size_t k = 0; k < std::min(fits, x.size()); ++k) mix.samples[at + k] += x[k];
+  }
+  return mix;
+}
+
 std::string writeWav(const std::string& path, const std::vector<float>& samples, int rate) {
   SF_INFO info{};
   info.samplerate = rate;

@@ -58,6 +58,16 @@ Result<RawAudio> loadAudioRaw(const std::string& path);
 // Resamples mono float samples from one rate to another (libsamplerate's best sinc converter).
 std::vector<float> resample(const std::vector<float>& in, int from_rate, int to_rate);
 
+// The sounds of a scene mixed into one soundtrack of exactly `duration` seconds (so that it loops
+// with the animation): each file placed at its time, at the highest of the files' rates (others
+// resampled). A sound running past the end is cut, with a warning at its place.
+struct SoundPlacement {
+  double time = 0.0;  // Unit: seconds.
+  std::string path;
+  SourceLoc loc;
+};
+Result<RawAudio> mixSoundtrack(const std::vector<SoundPlacement>& sounds, double duration, DiagnosticSink& sink);
+
 // Writes mono float samples as 16-bit PCM WAV. Returns an error message or "".
 std::string writeWav(const std::string& path, const std::vector<float>& samples, int rate);
 
