@@ -52,3 +52,7 @@ add_dependencies(render_cli_test iface sample_head)
 iface_add_gtest(vrml_bake_test
   SOURCES bake/vrml_bake_test.cpp
   DEPS iface_vrml_bake iface_vrml97 LABELS rig)
+
+iface_add_gtest(speech_test
+  SOURCES speech/speech_test.cpp
+  DEPS iface_speech LABELS unit)
