@@ -190,7 +190,7 @@ class Lipsync : public ::testing::Test {
   static void SetUpTestSuite() {
     if (!haveTools()) return;
     dir_ = test::tempDir("lipsync_suite");
-    std::string material = test::binaryDir() + "/tests/lipsync_material";
+    std::string material = test::binaryDir() + "/tests/lipsync_material_v1";  // bump when the sentence changes
     if (run("test -f " + material + "/onsets.txt").status != 0) {
       std::string tmp = material + ".tmp" + std::to_string(::getpid());
       run("rm -rf " + tmp + " && mkdir -p " + tmp);
