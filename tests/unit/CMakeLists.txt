@@ -57,3 +57,7 @@ iface_add_gtest(vrml_bake_test
 iface_add_gtest(legacy_read_test
   SOURCES vrml97/lenient_test.cpp vrml1/vrml1_test.cpp
   DEPS iface_vrml97 iface_vrml_writer iface_geom LABELS parser)
+
+iface_add_gtest(speech_test
+  SOURCES speech/speech_test.cpp
+  DEPS iface_speech LABELS unit)
