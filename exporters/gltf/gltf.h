@@ -5,10 +5,12 @@
 
 #include <cstddef>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "iface/anim/timeline.h"
 #include "iface/base/diagnostics.h"
+#include "iface/base/resolver.h"
 #include "iface/rig/rig.h"
 #include "iface/scene/node.h"
 
@@ -29,6 +31,8 @@ struct GltfOptions {
   // Write every morph target densely (no sparse accessors, zeros stored): what other exporters
   // write; for comparisons (bench/bake_bench).
   bool dense_targets = false;
+  // Where ImageTexture files come from (--root, size caps); null: a FileResolver with no root.
+  std::shared_ptr<Resolver> resolver;
 };
 
 // What an export did, for the command's report and the tests.

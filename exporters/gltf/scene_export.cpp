@@ -13,7 +13,7 @@
 #include "iface/geom/flatten.h"
 #include "iface/render/image.h"
 #include "iface/scene/expand.h"
-#include "parsers/vrml97/urls.h"
+#include "iface/scene/resources.h"
 #include "iface/scene/field_values.h"
 
 namespace iface::gltf_detail {
@@ -208,26 +208,30 @@ int Builder::exportTexture(const Node* tex) {
   const std::string& t = tex->type->name;
   std::string bytes, mime, key;
   if (t == "ImageTexture") {
-    const auto& urls = tex->value("url").strings();
-    for (const std::string& u : urls) {
-      UrlTarget target = classifyUrl(u, base_dir);
-      if (target.kind != UrlTarget::Kind::kLocal) continue;
-      auto cached = texture_of_url.find(target.path);
-      if (cached != texture_of_url.end()) return cached->second;
-      Result<std::string> data = readFile(target.path);
-      if (!data.ok()) continue;
-      key = target.path;
-      std::string lower = target.path;
-      std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-      bool png = data->size() > 8 && data->compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
-      bool jpg = data->size() > 3 && static_cast<unsigned char>((*data)[0]) == 0xFF &&
-                 static_cast<unsigned char>((*data)[1]) == 0xD8;
+    // Through the resolver: --root, the size cap and "never the network" hold for textures too.
+    Resolver& resolver = opts.resolver ? *opts.resolver : *defaultFileResolver();
+    UrlFieldRequest req;
+    req.kind = ResourceKind::kTexture;
+    req.max_bytes = kMaxImageFileBytes;
+    req.fallback_base_dir = base_dir;
+    req.have = [&](const std::string& file_key) { return texture_of_url.count(file_key) != 0; };
+    std::size_t errors = sink.errorCount();
+    std::string why;
+    std::optional<UrlFetched> got = fetchUrlField(*tex, req, resolver, sink, &why);
+    if (got && got->cached) return texture_of_url[got->ref.key];
+    if (got) {
+      const std::string& u = got->url;
+      std::string& data = got->bytes;
+      key = got->ref.key;
+      bool png = data.size() > 8 && data.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+      bool jpg = data.size() > 3 && static_cast<unsigned char>(data[0]) == 0xFF &&
+                 static_cast<unsigned char>(data[1]) == 0xD8;
       if (png || jpg) {
-        bytes = std::move(*data);
+        bytes = std::move(data);
         mime = png ? "image/png" : "image/jpeg";
       } else {
         // glTF images are PNG or JPEG: other formats are decoded and written as PNG.
-        Result<DecodedImage> img = decodeImage(*data);
+        Result<DecodedImage> img = decodeImage(data);
         if (!img.ok()) {
           sink.warning(tex->loc, "ImageTexture '" + u + "' cannot be decoded (" + img.error() + "); not carried");
           return -1;
@@ -235,10 +239,11 @@ int Builder::exportTexture(const Node* tex) {
         bytes = img->image.encodePng();
         mime = "image/png";
       }
-      break;
     }
     if (bytes.empty()) {
-      sink.warning(tex->loc, "ImageTexture: no local image found for its url; the texture is not carried");
+      if (sink.errorCount() == errors)
+        sink.warning(tex->loc, "ImageTexture: no local image found for its url" + (why.empty() ? "" : " (" + why + ")") +
+                                   "; the texture is not carried");
       if (report) ++report->not_carried["ImageTexture"];
       return -1;
     }

@@ -1,7 +1,5 @@
 #include "parsers/anim/load.h"
 
-#include <filesystem>
-
 #include "iface/base/file_io.h"
 #include "parsers/anim/action_parser.h"
 #include "parsers/anim/expression_parser.h"
@@ -14,13 +12,18 @@ namespace {
 // script, small enough to refuse a mistaken binary).
 constexpr std::size_t kMaxAnimFileBytes = std::size_t{64} << 20;
 
-std::optional<std::string> readOrReport(const std::string& path, DiagnosticSink& sink) {
-  Result<std::string> text = readFile(path, kMaxAnimFileBytes);
+std::optional<std::string> readOrReport(const std::string& path, DiagnosticSink& sink, Resolver* resolver = nullptr) {
+  ResourceRequest req;
+  req.url = path;
+  req.kind = ResourceKind::kAnimation;
+  req.named_by_user = true;
+  req.max_bytes = kMaxAnimFileBytes;
+  Result<Resource> text = (resolver ? *resolver : *defaultFileResolver()).fetch(req);
   if (!text) {
-    sink.error(SourceLoc{internFileName(path), 0, 0}, "cannot read: " + text.error());
+    sink.error(SourceLoc{internFileName(path), 0, 0}, "cannot read: it " + text.error());
     return std::nullopt;
   }
-  return std::move(*text);
+  return std::move(text->bytes);
 }
 
 }  // namespace
@@ -52,17 +55,21 @@ bool loadActionFile(const std::string& path, const ExpressionTable& table, Actio
   return text && loadActions(*text, path, table, library, sink);
 }
 
-IncludeReader fileIncludeReader() {
-  return [](const std::string& path, const std::string& including_file) -> Result<IncludedFile> {
-    namespace fs = std::filesystem;
-    fs::path p(path);
-    if (p.is_relative()) p = fs::path(including_file).parent_path() / p;
-    std::string name = p.lexically_normal().string();
-    Result<std::string> text = readFile(name, kMaxAnimFileBytes);
-    if (!text) return Result<IncludedFile>::failure(text.error());
-    return IncludedFile{name, std::move(*text)};
+IncludeReader resolverIncludeReader(std::shared_ptr<Resolver> resolver) {
+  if (!resolver) resolver = defaultFileResolver();
+  return [resolver](const std::string& path, const std::string& including_file) -> Result<IncludedFile> {
+    ResourceRequest req;
+    req.url = path;
+    req.base_dir = directoryOf(including_file);
+    req.kind = ResourceKind::kInclude;
+    req.max_bytes = kMaxAnimFileBytes;
+    Result<Resource> text = resolver->fetch(req);
+    if (!text) return Result<IncludedFile>::failureOf(text);
+    return IncludedFile{text->ref.name, std::move(text->bytes)};
   };
 }
+
+IncludeReader fileIncludeReader() { return resolverIncludeReader(defaultFileResolver()); }
 
 std::optional<Script> loadScript(std::string_view text, const std::string& file_name, const ActionLibrary& library,
                                  DiagnosticSink& sink, const IncludeReader& reader) {
@@ -73,21 +80,25 @@ std::optional<Script> loadScript(std::string_view text, const std::string& file_
   return script;
 }
 
-std::optional<Script> loadScriptFile(const std::string& path, const ActionLibrary& library, DiagnosticSink& sink) {
-  auto text = readOrReport(path, sink);
+std::optional<Script> loadScriptFile(const std::string& path, const ActionLibrary& library, DiagnosticSink& sink,
+                                     std::shared_ptr<Resolver> resolver) {
+  auto text = readOrReport(path, sink, resolver.get());
   if (!text) return std::nullopt;
-  return loadScript(*text, path, library, sink, fileIncludeReader());
+  return loadScript(*text, path, library, sink, resolverIncludeReader(std::move(resolver)));
 }
 
 std::optional<Animation> loadAnimation(std::vector<std::string> ble_names, const AnimationFiles& files,
-                                       DiagnosticSink& sink) {
+                                       DiagnosticSink& sink, std::shared_ptr<Resolver> resolver_ptr) {
   std::size_t before = sink.errorCount();
   Animation anim;
   anim.expressions = ExpressionTable(std::move(ble_names));
-  for (const std::string& f : files.expression_files) loadExpressionFile(f, anim.expressions, sink);
+  Resolver* resolver = resolver_ptr.get();
+  for (const std::string& f : files.expression_files)
+    if (auto text = readOrReport(f, sink, resolver)) loadExpressions(*text, f, anim.expressions, sink);
   auto library = std::make_shared<ActionLibrary>(anim.expressions);
-  for (const std::string& f : files.action_files) loadActionFile(f, anim.expressions, *library, sink);
-  if (!files.script_file.empty()) anim.script = loadScriptFile(files.script_file, *library, sink);
+  for (const std::string& f : files.action_files)
+    if (auto text = readOrReport(f, sink, resolver)) loadActions(*text, f, anim.expressions, *library, sink);
+  if (!files.script_file.empty()) anim.script = loadScriptFile(files.script_file, *library, sink, resolver_ptr);
   anim.library = std::move(library);
   if (sink.errorCount() != before) return std::nullopt;
   return anim;

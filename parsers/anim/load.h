@@ -16,6 +16,7 @@
 #include "iface/anim/expressions.h"
 #include "iface/anim/script.h"
 #include "iface/base/diagnostics.h"
+#include "iface/base/resolver.h"
 #include "parsers/anim/script_parser.h"
 
 namespace iface::anim {
@@ -30,15 +31,20 @@ bool loadActions(std::string_view text, const std::string& file_name, const Expr
 bool loadActionFile(const std::string& path, const ExpressionTable& table, ActionLibrary& library,
                     DiagnosticSink& sink);
 
-// An IncludeReader for the file system: a relative path is taken relative to the directory of the
-// including file; the name given to the included file is the path so formed.
+// An IncludeReader through a resolver: the include's file name is a url (clause 4.5 syntax: a
+// relative path is taken relative to the directory of the including file; file: urls work; the
+// network is never used), and the resolver's --root and size cap apply. The name given to the
+// included file is the resolved path.
+IncludeReader resolverIncludeReader(std::shared_ptr<Resolver> resolver);
+// The same over a FileResolver with no root.
 IncludeReader fileIncludeReader();
 
 // A script, against a library. nullopt when an error was reported. The *File variant reads its
 // includes from the file system.
 std::optional<Script> loadScript(std::string_view text, const std::string& file_name, const ActionLibrary& library,
                                  DiagnosticSink& sink, const IncludeReader& reader = {});
-std::optional<Script> loadScriptFile(const std::string& path, const ActionLibrary& library, DiagnosticSink& sink);
+std::optional<Script> loadScriptFile(const std::string& path, const ActionLibrary& library, DiagnosticSink& sink,
+                                     std::shared_ptr<Resolver> resolver = nullptr);
 
 // Everything at once, for the CLI: expression sets (in order; later ones may use earlier ones),
 // then actions, then the script (optional: empty path for none).
@@ -54,7 +60,9 @@ struct Animation {
 };
 // `ble_names`: the rig's BLE expression names, in rig order. nullopt when any error was reported
 // (all files are still read, so that every error is reported in one run).
+// `resolver` reads the files (named by the user) and the script's includes (confined by its root);
+// null: a FileResolver with no root.
 std::optional<Animation> loadAnimation(std::vector<std::string> ble_names, const AnimationFiles& files,
-                                       DiagnosticSink& sink);
+                                       DiagnosticSink& sink, std::shared_ptr<Resolver> resolver = nullptr);
 
 }  // namespace iface::anim

@@ -1,3 +1,3 @@
 iface_add_library(iface_vrml97
-  SOURCES parser.cpp urls.cpp
+  SOURCES parser.cpp
   DEPS iface_scene)

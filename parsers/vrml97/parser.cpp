@@ -10,14 +10,14 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
+#include <cctype>
 #include <limits>
+#include <optional>
 #include <system_error>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "parsers/vrml97/lexer.h"
-#include "parsers/vrml97/urls.h"
 
 namespace iface {
 
@@ -29,18 +29,27 @@ using vrml97::isIdRest;
 using vrml97::isNumStart;
 using vrml97::isWs;
 
-namespace fs = std::filesystem;
-
 // State shared by the parse of one file and the files it pulls in (EXTERNPROTO, Inline).
 struct LoadContext {
   ParseOptions opts;
   Scene* owner = nullptr;                          // the top-level scene: owns every external scene
   std::vector<std::string> open_files;             // canonical paths being parsed, outermost first
-  std::unordered_map<std::string, Scene*> loaded;  // canonical path -> parsed scene
+  std::unordered_map<std::string, Scene*> loaded;  // resource key (canonical path) -> parsed scene
   std::size_t nodes = 0;
   bool node_limit_reported = false;
-  std::string root;                                // canonical --root, or empty
+  Resolver* resolver = nullptr;  // where url'd files come from; nullptr: no url is followed
 };
+
+// Clause 4.9.2 / Annex B: "urn:web3d:vrml97:node:NAME" names a built-in node type.
+constexpr std::string_view kBuiltinUrn = "urn:web3d:vrml97:node:";
+
+// The node name of a built-in urn, or "" for any other url.
+std::string builtinUrnName(const ParsedUrl& u) {
+  if (u.kind != ParsedUrl::Kind::kUrn || u.text.size() < kBuiltinUrn.size()) return "";
+  for (std::size_t i = 0; i < kBuiltinUrn.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(u.text[i])) != kBuiltinUrn[i]) return "";
+  return u.text.substr(kBuiltinUrn.size());
+}
 
 // One DEF/PROTO namespace: the file, a PROTO body, or a PROTO field's default value.
 struct ScopeCtx {
@@ -1699,55 +1708,75 @@ class Parser {
     return proto;
   }
 
-  std::string baseDir() const {
-    fs::path p(file_name_);
-    return p.has_parent_path() ? p.parent_path().string() : std::string(".");
-  }
+  std::string baseDir() const { return directoryOf(file_name_); }
 
-  // Loads (once) and returns the scene of a local file, or nullptr. `kind` is for messages.
-  Scene* loadExternal(const std::string& path, const char* at, const char* kind) {
-    std::error_code ec;
-    std::string canon = fs::weakly_canonical(path, ec).string();
-    if (ec) canon = path;
-    if (std::find(lc_.open_files.begin(), lc_.open_files.end(), canon) != lc_.open_files.end()) {
-      error(at, std::string(kind) + " '" + path + "' is already being read: the files refer to each other in a cycle");
+  // Reads and parses (once) a located file, or returns nullptr after reporting why. `what` names
+  // the reference in messages ("EXTERNPROTO P url 'x.wrl'"). Inlines inside are loaded when asked.
+  Scene* loadExternal(const ResourceRef& ref, SourceLoc at, const std::string& what, bool inlines) {
+    if (std::find(lc_.open_files.begin(), lc_.open_files.end(), ref.key) != lc_.open_files.end()) {
+      sink_.error(at, what + ": '" + ref.name + "' is already being read: the files refer to each other in a cycle");
       return nullptr;
     }
-    auto it = lc_.loaded.find(canon);
+    auto it = lc_.loaded.find(ref.key);
     if (it != lc_.loaded.end()) return it->second;
     if (lc_.open_files.size() >= lc_.opts.max_file_depth) {
-      error(at, std::string(kind) + " '" + path + "': files nested more than " + std::to_string(lc_.opts.max_file_depth) +
-                    " deep (the file depth limit)");
+      sink_.error(at, what + ": files nested more than " + std::to_string(lc_.opts.max_file_depth) +
+                          " deep (the file depth limit)");
       return nullptr;
     }
-    Result<std::string> data = readMaybeGzipFile(path, lc_.opts.max_input_bytes);
+    Result<std::string> data = lc_.resolver->read(ref);
     if (!data.ok()) {
-      warning(at, std::string(kind) + " '" + path + "' cannot be read: " + data.error());
+      if (isRefusal(data.code())) sink_.error(at, what + ": '" + ref.name + "' " + data.error());
+      else sink_.warning(at, what + ": '" + ref.name + "' cannot be read: " + data.error());
       return nullptr;
     }
     if (std::string other = otherFormat(*data); !other.empty()) {
-      warning(at, std::string(kind) + " '" + path + "' is " + other + ", not VRML97; it is not read");
+      sink_.warning(at, what + ": '" + ref.name + "' is " + other + ", not VRML97; it is not read");
       return nullptr;
     }
     auto sub = std::make_unique<Scene>();
     Scene* raw = sub.get();
     lc_.owner->externals.push_back(std::move(sub));
-    lc_.open_files.push_back(canon);
+    lc_.open_files.push_back(ref.key);
     {
-      Parser nested(*data, path, lc_, *raw, sink_);
+      Parser nested(*data, ref.name, lc_, *raw, sink_);
       nested.parseFile();
+      if (inlines) nested.loadInlines();
     }
     lc_.open_files.pop_back();
-    lc_.loaded[canon] = raw;
+    lc_.loaded[ref.key] = raw;
     return raw;
+  }
+
+  // Locates one url of a reference. Returns the ref; or nullopt with *stop set after an error
+  // (a refusal: the url list is not tried further), or with *stop clear when the url names nothing
+  // (the next url is tried, clause 4.5.2).
+  std::optional<ResourceRef> locateUrl(const std::string& url, ResourceKind kind, SourceLoc at, const std::string& what,
+                                       bool* stop) {
+    *stop = false;
+    ResourceRequest req;
+    req.url = url;
+    req.base_dir = baseDir();
+    req.kind = kind;
+    req.inflate_gzip = true;
+    req.max_bytes = lc_.opts.max_input_bytes;
+    Result<ResourceRef> ref = lc_.resolver->locate(req);
+    if (ref.ok()) return std::move(*ref);
+    if (isRefusal(ref.code())) {
+      sink_.error(at, what + " " + ref.error());
+      *stop = true;
+    } else if (ref.code() == ErrorCode::kIoError) {
+      sink_.warning(at, what + " cannot be read: " + ref.error());
+    }
+    return std::nullopt;
   }
 
   void resolveExternProto(ProtoDecl* proto, const char* urls_at) {
     bool remote_seen = false;
     for (const std::string& u : proto->urls) {
-      UrlTarget target = classifyUrl(u, baseDir());
-      if (target.kind == UrlTarget::Kind::kBuiltinUrn) {
-        if (const NodeType* bt = builtinNodeType(target.fragment)) {
+      ParsedUrl parsed = parseUrl(u);
+      if (std::string builtin = builtinUrnName(parsed); !builtin.empty()) {
+        if (const NodeType* bt = builtinNodeType(builtin)) {
           proto->resolved_url = u;
           proto->type.node_class = bt->node_class;
           // The declared interface must be a part of the built-in node's.
@@ -1761,23 +1790,22 @@ class Parser {
         }
         continue;
       }
-      if (target.kind == UrlTarget::Kind::kRemote) {
+      if (parsed.kind == ParsedUrl::Kind::kRemote) {
         remote_seen = true;
         continue;
       }
-      if (target.kind != UrlTarget::Kind::kLocal) continue;
-      if (!lc_.root.empty() && !isInsideRoot(target.path, lc_.root)) {
-        error(urls_at, "url '" + u + "' of EXTERNPROTO " + proto->name + " resolves outside the --root directory " + lc_.root);
-        return;
-      }
-      std::error_code ec;
-      if (!fs::exists(target.path, ec)) continue;
-      Scene* ext = loadExternal(target.path, urls_at, "EXTERNPROTO file");
+      if (parsed.kind != ParsedUrl::Kind::kPath || !lc_.resolver) continue;
+      const std::string what = "url '" + u + "' of EXTERNPROTO " + proto->name;
+      bool stop = false;
+      std::optional<ResourceRef> ref = locateUrl(u, ResourceKind::kExternProto, loc(urls_at), what, &stop);
+      if (stop) return;
+      if (!ref) continue;
+      Scene* ext = loadExternal(*ref, loc(urls_at), what, /*inlines=*/false);
       if (!ext) continue;
-      const ProtoDecl* found = findProto(*ext, target.fragment);
+      const ProtoDecl* found = findProto(*ext, ref->fragment);
       if (!found) {
-        warning(urls_at, "EXTERNPROTO " + proto->name + ": '" + target.path + "' has no PROTO" +
-                             (target.fragment.empty() ? "" : " named '" + target.fragment + "'"));
+        warning(urls_at, "EXTERNPROTO " + proto->name + ": '" + ref->name + "' has no PROTO" +
+                             (ref->fragment.empty() ? "" : " named '" + ref->fragment + "'"));
         continue;
       }
       proto->resolved = found;
@@ -1936,23 +1964,23 @@ class Parser {
       const auto& urls = n->value("url").strings();
       bool loaded = false, remote = false;
       for (const std::string& u : urls) {
-        UrlTarget t = classifyUrl(u, baseDir());
-        if (t.kind == UrlTarget::Kind::kRemote) remote = true;
-        if (t.kind != UrlTarget::Kind::kLocal) continue;
-        if (!lc_.root.empty() && !isInsideRoot(t.path, lc_.root)) {
-          sink_.error(at, "url '" + u + "' of Inline resolves outside the --root directory " + lc_.root);
+        ParsedUrl parsed = parseUrl(u);
+        if (parsed.kind == ParsedUrl::Kind::kRemote) remote = true;
+        if (parsed.kind != ParsedUrl::Kind::kPath || !lc_.resolver) continue;
+        const std::string what = "Inline url '" + u + "'";
+        bool stop = false;
+        std::optional<ResourceRef> ref = locateUrl(u, ResourceKind::kInline, at, what, &stop);
+        if (stop) {
           loaded = true;  // reported
           break;
         }
-        std::error_code ec;
-        if (!fs::exists(t.path, ec)) continue;
-        std::string canon = fs::weakly_canonical(t.path, ec).string();
-        if (std::find(lc_.open_files.begin(), lc_.open_files.end(), canon) != lc_.open_files.end()) {
+        if (!ref) continue;
+        if (std::find(lc_.open_files.begin(), lc_.open_files.end(), ref->key) != lc_.open_files.end()) {
           sink_.error(at, "Inline '" + u + "' includes a file that is already being read: the Inlines form a cycle");
           loaded = true;
           break;
         }
-        Scene* s = loadInlineFile(t.path, at);
+        Scene* s = loadExternal(*ref, at, what, /*inlines=*/true);
         if (s) {
           scene_.inlined.emplace_back(n, s);
           loaded = true;
@@ -1960,40 +1988,10 @@ class Parser {
         }
       }
       if (!loaded && !urls.empty())
-        sink_.warning(at, std::string("Inline url not loaded") + (remote ? " (remote urls are never fetched)" : " (no local file found)"));
+        sink_.warning(at, std::string("Inline url not loaded") +
+                              (remote ? " (remote urls are never fetched)"
+                                      : lc_.resolver ? " (no local file found)" : " (no resolver: files are not read)"));
     }
-  }
-
-  Scene* loadInlineFile(const std::string& path, SourceLoc at) {
-    std::error_code ec;
-    std::string canon = fs::weakly_canonical(path, ec).string();
-    auto it = lc_.loaded.find(canon);
-    if (it != lc_.loaded.end()) return it->second;
-    if (lc_.open_files.size() >= lc_.opts.max_file_depth) {
-      sink_.error(at, "Inline '" + path + "': files nested more than " + std::to_string(lc_.opts.max_file_depth) + " deep");
-      return nullptr;
-    }
-    Result<std::string> data = readMaybeGzipFile(path, lc_.opts.max_input_bytes);
-    if (!data.ok()) {
-      sink_.warning(at, "Inline '" + path + "' cannot be read: " + data.error());
-      return nullptr;
-    }
-    if (std::string other = otherFormat(*data); !other.empty()) {
-      sink_.warning(at, "Inline '" + path + "' is " + other + ", not VRML97; it is not read");
-      return nullptr;
-    }
-    auto sub = std::make_unique<Scene>();
-    Scene* raw = sub.get();
-    lc_.owner->externals.push_back(std::move(sub));
-    lc_.open_files.push_back(canon);
-    {
-      Parser nested(*data, path, lc_, *raw, sink_);
-      nested.parseFile();
-      nested.loadInlines();
-    }
-    lc_.open_files.pop_back();
-    lc_.loaded[canon] = raw;
-    return raw;
   }
 
  private:
@@ -2020,14 +2018,8 @@ std::unique_ptr<Scene> parseVrml(std::string_view text, const std::string& file_
   LoadContext lc;
   lc.opts = options;
   lc.owner = scene.get();
-  if (!options.root_dir.empty()) {
-    std::error_code ec;
-    lc.root = fs::weakly_canonical(options.root_dir, ec).string();
-    if (ec) lc.root = options.root_dir;
-  }
-  std::error_code ec;
-  std::string canon = fs::weakly_canonical(file_name, ec).string();
-  lc.open_files.push_back(ec ? file_name : canon);
+  lc.resolver = options.resolver.get();
+  lc.open_files.push_back(lc.resolver ? lc.resolver->keyOf(file_name) : file_name);
   if (text.size() > options.max_input_bytes) {
     sink.error(SourceLoc{internFileName(file_name), 0, 0},
                "input is larger than " + std::to_string(options.max_input_bytes) + " bytes (the input size cap)");
@@ -2044,25 +2036,33 @@ std::unique_ptr<Scene> parseVrml(std::string_view text, const std::string& file_
 }
 
 std::unique_ptr<Scene> parseVrmlFile(const std::string& path, const ParseOptions& options, DiagnosticSink& sink) {
-  Result<std::string> raw = readFile(path, options.max_input_bytes);
+  ParseOptions opts = options;
+  if (!opts.resolver) opts.resolver = defaultFileResolver();
+  ResourceRequest req;
+  req.url = path;
+  req.kind = ResourceKind::kScene;
+  req.named_by_user = true;
+  req.max_bytes = opts.max_input_bytes;
+  Result<Resource> raw = opts.resolver->fetch(req);
   if (!raw.ok()) {
-    sink.error(SourceLoc{internFileName(path), 0, 0}, "cannot read file: " + raw.error());
+    // The resolver's wording reads after a subject ("... is a directory, not a regular file").
+    sink.error(SourceLoc{internFileName(path), 0, 0}, "cannot read file: it " + raw.error());
     auto s = std::make_unique<Scene>();
     s->file = internFileName(path);
     return s;
   }
-  if (isGzip(*raw)) {
-    Result<std::string> inflated = gunzip(*raw, options.max_input_bytes);
+  if (isGzip(raw->bytes)) {
+    Result<std::string> inflated = gunzip(raw->bytes, std::min(opts.max_input_bytes, raw->ref.max_bytes));
     if (!inflated.ok()) {
       sink.error(SourceLoc{internFileName(path), 0, 0}, inflated.error());
       auto s = std::make_unique<Scene>();
       s->file = internFileName(path);
       return s;
     }
-    std::string().swap(*raw);  // free the compressed bytes before parsing
-    return parseVrml(*inflated, path, options, sink);
+    std::string().swap(raw->bytes);  // free the compressed bytes before parsing
+    return parseVrml(*inflated, path, opts, sink);
   }
-  return parseVrml(*raw, path, options, sink);
+  return parseVrml(raw->bytes, path, opts, sink);
 }
 
 }  // namespace iface

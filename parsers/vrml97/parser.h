@@ -10,21 +10,25 @@
 
 #include "iface/base/diagnostics.h"
 #include "iface/base/file_io.h"
+#include "iface/base/resolver.h"
 #include "iface/scene/node.h"
 
 namespace iface {
 
 struct ParseOptions {
-  // Load the local files that Inline nodes name (each becomes one of Scene::externals), detecting
+  // Where the files that urls name come from (Inline, EXTERNPROTO). The parser reads nothing
+  // itself: without a resolver no url is followed (EXTERNPROTO instances are checked against
+  // their declared interface only). Confinement (--root), size caps and "never the network" are
+  // the resolver's (iface/base/resolver.h); a refusal is an error at the url's position.
+  std::shared_ptr<Resolver> resolver;
+  // Load the files that Inline nodes name (each becomes one of Scene::externals), detecting
   // cycles. Off by default: an Inline is kept as a node with its url.
   bool load_inlines = false;
-  // Read the local files that EXTERNPROTO url lists name, and check the declared interface
-  // against the PROTO found there.
+  // Read the files that EXTERNPROTO url lists name, and check the declared interface against the
+  // PROTO found there.
   bool resolve_externprotos = true;
-  // When non-empty, every url must resolve inside this directory tree (after resolving "..", and
-  // symbolic links); a url outside it is an error at the url's position. For untrusted input.
-  std::string root_dir;
-  // Cap on a file's size and on what a gzip stream may inflate to. Unit: bytes.
+  // Cap on the text handed to parseVrml, and on each file the resolver reads for this parse
+  // (the smaller of this and the resolver's own cap applies). Unit: bytes.
   std::size_t max_input_bytes = kDefaultMaxInputBytes;
   // Cap on how deeply nodes may nest inside nodes (each level is parser stack). Unit: levels.
   std::uint32_t max_nesting_depth = 512;
@@ -43,8 +47,10 @@ struct ParseOptions {
 std::unique_ptr<Scene> parseVrml(std::string_view text, const std::string& file_name,
                                  const ParseOptions& options, DiagnosticSink& sink);
 
-// Reads a file (gzip-compressed or not, detected by content) and parses it. A file that cannot
-// be read is an error without a line.
+// Reads a file (gzip-compressed or not, detected by content) through options.resolver, or through
+// a FileResolver with no root when it is null, and parses it; the urls inside are followed
+// through the same resolver. The path is the user's (the root does not confine it; urls inside
+// it are confined). A file that cannot be read is an error without a line.
 std::unique_ptr<Scene> parseVrmlFile(const std::string& path, const ParseOptions& options,
                                      DiagnosticSink& sink);
 

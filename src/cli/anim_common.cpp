@@ -13,6 +13,7 @@ std::vector<OptionSpec> animationOptions(bool with_script) {
       {"--expressions", "-x", true, true, "FILE", "expression set (named weight arrays over the rig's expressions); repeat"},
       {"--fps", "", true, false, "N", "frames per second (default 30)"},
       {"--seed", "", true, false, "N", "seed of the random curves (default: the script's, else 0)"},
+      {"--root", "", true, false, "DIR", "confine every include to this directory tree (for untrusted input)"},
   };
   if (with_script) {
     o.push_back({"--script", "", true, false, "FILE", "scene script (groups and timed commands)"});
@@ -75,7 +76,10 @@ bool loadAnimationInputs(const Args& args, bool need_script, AnimationInputs& ou
   files.expression_files = args.all("--expressions");
   files.action_files = args.all("--actions");
   files.script_file = args.get("--script");
-  out.animation = anim::loadAnimation(out.rig->expressionNames(), files, sink);
+  ResolverOptions ro;
+  ro.root = args.get("--root");
+  out.resolver = std::make_shared<FileResolver>(std::move(ro));
+  out.animation = anim::loadAnimation(out.rig->expressionNames(), files, sink, out.resolver);
   printDiagnostics(sink);
   return out.animation.has_value();
 }

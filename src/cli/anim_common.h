@@ -12,7 +12,7 @@
 
 namespace iface::cli {
 
-// --actions FILE... --expressions FILE... --script FILE --fps N --duration S --seed N
+// --actions FILE... --expressions FILE... --script FILE --fps N --duration S --seed N --root DIR
 std::vector<OptionSpec> animationOptions(bool with_script);
 
 struct AnimationInputs {
@@ -21,6 +21,8 @@ struct AnimationInputs {
   double fps = 30;
   std::optional<double> duration;
   std::optional<std::uint64_t> seed;
+  // Reads the animation files and the script's includes (--root confines the includes).
+  std::shared_ptr<Resolver> resolver;
 };
 
 // Loads the rig (positional 0) and the animation files; prints diagnostics. False on any error

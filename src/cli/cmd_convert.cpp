@@ -75,6 +75,7 @@ int runConvert(int argc, char** argv) {
   if (!gltfOptionsFrom(args, go)) return kExitUsage;
   auto scene = loadScene(args.positionals()[0], po);
   if (!scene) return kExitError;
+  go.resolver = po.resolver;  // textures under the same --root and --max-size as the scene
   DiagnosticSink sink;
   GltfReport report;
   std::string bytes;

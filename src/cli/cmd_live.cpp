@@ -53,7 +53,7 @@ int runLive(int argc, char** argv) {
   ro.seed = in.seed;
   anim::Runtime rt(in.animation->library, ro);
   if (in.animation->script) rt.load(*in.animation->script);
-  anim::LiveInput input(rt, "<stdin>", anim::fileIncludeReader());
+  anim::LiveInput input(rt, "<stdin>", anim::resolverIncludeReader(in.resolver));
   const double dt = 1.0 / in.fps;
   std::string line_out;
   anim::appendNamesJson(line_out, in.rig->expressionNames());

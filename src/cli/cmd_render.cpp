@@ -168,6 +168,7 @@ int runRender(int argc, char** argv) {
     if (!parseOptionsFrom(args, po)) return kExitUsage;
     owned = loadScene(input, po);
     if (!owned) return kExitError;
+    ro.resolver = po.resolver;  // textures under the same --root and --max-size as the scene
     scene = owned.get();
   }
 
@@ -179,6 +180,8 @@ int runRender(int argc, char** argv) {
     img = renderScene(*scene, ro, rsink);
   }
   printDiagnostics(rsink);
+  // A refused resource (a texture outside --root, a device, over the cap) is an error: no picture.
+  if (rsink.hasErrors()) return kExitError;
   std::string err = img.savePng(args.get("--output"));
   if (!err.empty()) {
     std::fprintf(stderr, "iface render: error: %s\n", err.c_str());

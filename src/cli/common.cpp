@@ -18,7 +18,6 @@ std::vector<OptionSpec> vrmlInputOptions() {
 }
 
 bool parseOptionsFrom(const Args& args, ParseOptions& out) {
-  out.root_dir = args.get("--root");
   out.load_inlines = args.has("--inline");
   out.resolve_externprotos = !args.has("--no-externproto");
   if (args.has("--max-size")) {
@@ -29,6 +28,12 @@ bool parseOptionsFrom(const Args& args, ParseOptions& out) {
     }
     out.max_input_bytes = static_cast<std::size_t>(*v);
   }
+  // Every file the scene names (Inline, EXTERNPROTO, textures, sounds) is read through this one
+  // resolver: the root and the cap hold for all of them.
+  ResolverOptions ro;
+  ro.root = args.get("--root");
+  ro.max_bytes = out.max_input_bytes;
+  out.resolver = std::make_shared<FileResolver>(std::move(ro));
   return true;
 }
 

@@ -2,6 +2,12 @@ iface_add_gtest(base_test
   SOURCES base/diagnostics_test.cpp base/file_io_test.cpp base/text_test.cpp
   DEPS iface_base LABELS parser)
 
+# Every reader's resources through the resolver: --root, FIFOs and devices, size caps. The
+# timeout is the harness's guard against a read that blocks (a FIFO), not a speed target.
+iface_add_gtest(resolver_test
+  SOURCES base/resolver_test.cpp
+  DEPS iface_vrml97 iface_anim_parsers iface_render LABELS parser TIMEOUT 60)
+
 iface_add_gtest(scene_test
   SOURCES scene/node_table_test.cpp scene/field_test.cpp
   DEPS iface_scene LABELS parser)

@@ -1,3 +1,3 @@
 iface_add_library(iface_base
-  SOURCES diagnostics.cpp file_io.cpp text.cpp math.cpp
+  SOURCES diagnostics.cpp file_io.cpp resolver.cpp text.cpp math.cpp
   DEPS ZLIB::ZLIB)

@@ -121,8 +121,6 @@ Result<DecodedImage> decodeImage(std::string_view bytes) {
 }
 
 Result<DecodedImage> loadImageFile(const std::string& path) {
-  // Texture files are small; 256 MiB is far above any image a face would carry. Unit: bytes.
-  constexpr std::size_t kMaxImageFileBytes = std::size_t{256} << 20;
   auto bytes = readFile(path, kMaxImageFileBytes);
   if (!bytes) return Result<DecodedImage>::failure(bytes.error());
   auto d = decodeImage(*bytes);

@@ -3,6 +3,7 @@
 // image.cpp.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -48,6 +49,10 @@ struct DecodedImage {
   int components = 4;
 };
 Result<DecodedImage> decodeImage(std::string_view bytes);
+// Cap on an image file's size: texture files are small; 256 MiB is far above any image a face
+// would carry. Unit: bytes.
+inline constexpr std::size_t kMaxImageFileBytes = std::size_t{256} << 20;
+
 Result<DecodedImage> loadImageFile(const std::string& path);
 
 // Bitmap text (stb_easy_font's glyphs: about 7 pixels tall at scale 1, drawn at integer scales).

@@ -177,9 +177,11 @@ std::string baseDirOf(const Scene& scene, const RenderOptions& opts) {
 }
 
 // Expands, flattens and triangulates. Textures are loaded only when `base_dir` is given.
-PreparedScene prepare(const Scene& scene, const std::string& base_dir, DiagnosticSink& sink) {
+PreparedScene prepare(const Scene& scene, std::shared_ptr<Resolver> resolver, const std::string& base_dir,
+                      DiagnosticSink& sink) {
   PreparedScene ps;
-  if (!base_dir.empty()) ps.textures = std::make_unique<TextureCache>(base_dir);
+  if (!base_dir.empty())
+    ps.textures = std::make_unique<TextureCache>(resolver ? std::move(resolver) : defaultFileResolver(), base_dir);
   ps.expanded = expandPrototypes(scene, sink);
   const Scene& s = ps.expanded ? *ps.expanded : scene;
   std::vector<DrawItem> shapes;
@@ -611,7 +613,7 @@ Camera frameCamera(const Bounds& box, View view, float aspect, float field_of_vi
 }
 
 Bounds sceneBounds(const Scene& scene, DiagnosticSink& sink) {
-  return prepare(scene, "", sink).bounds;
+  return prepare(scene, nullptr, "", sink).bounds;
 }
 
 namespace {
@@ -636,7 +638,7 @@ Camera cameraForPrepared(const PreparedScene& ps, const RenderOptions& opts, Dia
 }  // namespace
 
 Camera cameraFor(const Scene& scene, const RenderOptions& opts, DiagnosticSink& sink) {
-  PreparedScene ps = prepare(scene, "", sink);
+  PreparedScene ps = prepare(scene, nullptr, "", sink);
   return cameraForPrepared(ps, opts, sink);
 }
 
@@ -648,7 +650,7 @@ Image renderScene(const Scene& scene, const RenderOptions& opts, DiagnosticSink&
   const int ss = std::clamp(opts.supersample, 1, 8);
   const int sw = width * ss, sh = height * ss;
 
-  PreparedScene ps = prepare(scene, baseDirOf(scene, opts), sink);
+  PreparedScene ps = prepare(scene, opts.resolver, baseDirOf(scene, opts), sink);
   if (ps.env.other_lights)
     sink.note({}, "PointLight and SpotLight are not drawn by the preview renderer (DirectionalLights are)");
   const Camera cam = cameraForPrepared(ps, opts, sink);

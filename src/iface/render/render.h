@@ -8,12 +8,14 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
 #include "iface/base/diagnostics.h"
 #include "iface/base/math.h"
+#include "iface/base/resolver.h"
 #include "iface/render/image.h"
 #include "iface/scene/node.h"
 
@@ -71,8 +73,11 @@ struct RenderOptions {
   // Background colour; when unset, the scene's first Background skyColor, else a neutral grey.
   std::optional<Vec3> background;
   bool transparent_background = false;  // alpha = coverage instead of an opaque background
-  // Directory against which relative texture urls are resolved; when empty, the directory of the
-  // scene's file (Scene::file).
+  // Where texture files come from (confinement and caps are the resolver's); null: a FileResolver
+  // with no root. Relative urls resolve against the file each url is written in.
+  std::shared_ptr<Resolver> resolver;
+  // Directory for the relative texture urls of nodes made in memory (no file); when empty, the
+  // directory of the scene's file (Scene::file).
   std::string base_dir;
   // Called with the fraction done (0..1) while drawing; may be empty.
   std::function<void(double)> progress;

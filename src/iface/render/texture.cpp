@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "iface/render/image.h"
-#include "parsers/vrml97/urls.h"
+#include "iface/scene/resources.h"
 
 namespace iface {
 
@@ -146,36 +146,39 @@ const Texture* TextureCache::get(const Node& node, DiagnosticSink& sink) {
   if (type == "PixelTexture") {
     result = pixelTexture(node, sink);
   } else if (type == "ImageTexture") {
+    // One decoded copy per file and wrap mode.
+    const bool rs = node.value("repeatS").asBool(), rt = node.value("repeatT").asBool();
+    auto keyOf = [&](const std::string& file_key) { return file_key + (rs ? "|r" : "|c") + (rt ? "r" : "c"); };
+    UrlFieldRequest req;
+    req.kind = ResourceKind::kTexture;
+    req.max_bytes = kMaxImageFileBytes;
+    req.fallback_base_dir = base_dir_;
+    req.have = [&](const std::string& file_key) {
+      auto it = files_.find(keyOf(file_key));
+      return it != files_.end() && it->second.texture != nullptr;
+    };
+    std::string decode_errors;
+    req.accept = [&](const ResourceRef& ref, const std::string& bytes) {
+      auto img = decodeImage(bytes);
+      CachedFile entry;
+      if (img) {
+        entry.texture = fromImage(*img);
+        entry.texture->repeat_s = rs;
+        entry.texture->repeat_t = rt;
+      } else {
+        decode_errors += (decode_errors.empty() ? "" : "; ") + ref.name + ": " + img.error();
+      }
+      bool ok = entry.texture != nullptr;
+      files_[keyOf(ref.key)] = std::move(entry);
+      return ok;
+    };
+    std::size_t errors = sink.errorCount();
     std::string why;
-    for (const std::string& url : node.value("url").strings()) {
-      UrlTarget target = classifyUrl(url, base_dir_);
-      if (target.kind != UrlTarget::Kind::kLocal) {
-        why = "'" + url + "' is not a local file";
-        continue;
-      }
-      // One decoded copy per file and wrap mode.
-      const bool rs = node.value("repeatS").asBool(), rt = node.value("repeatT").asBool();
-      std::string key = target.path + (rs ? "|r" : "|c") + (rt ? "r" : "c");
-      auto cached = files_.find(key);
-      if (cached == files_.end()) {
-        auto img = loadImageFile(target.path);
-        CachedFile entry;
-        if (img) {
-          entry.texture = fromImage(*img);
-          entry.texture->repeat_s = rs;
-          entry.texture->repeat_t = rt;
-        } else {
-          entry.error = img.error();
-        }
-        cached = files_.emplace(key, std::move(entry)).first;
-      }
-      if (cached->second.texture) {
-        result = cached->second.texture;
-        break;
-      }
-      why = cached->second.error;
-    }
-    if (!result && !node.value("url").strings().empty())
+    std::optional<UrlFetched> got = resolver_ ? fetchUrlField(node, req, *resolver_, sink, &why) : std::nullopt;
+    if (got) result = files_[keyOf(got->ref.key)].texture;
+    if (!decode_errors.empty()) why += (why.empty() ? "" : "; ") + decode_errors;
+    if (!resolver_) why = "no resolver: files are not read";
+    if (!result && sink.errorCount() == errors && !node.value("url").strings().empty())
       sink.warning(node.loc, "ImageTexture: no url could be read (" + why + "); drawn without the texture");
   } else {
     sink.warning(node.loc, type + " is not drawn by the preview renderer; drawn without the texture");

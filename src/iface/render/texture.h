@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "iface/base/diagnostics.h"
+#include "iface/base/resolver.h"
 #include "iface/scene/node.h"
 
 namespace iface {
@@ -41,15 +42,19 @@ TexMatrix textureTransformMatrix(const Node& texture_transform);
 // row by row). Returns nullptr (after a warning) when the value is malformed or empty.
 std::unique_ptr<Texture> pixelTexture(const Node& node, DiagnosticSink& sink);
 
-// Loads ImageTexture files once per path. Urls resolve relative to base_dir; the first url of the
-// list that can be read is used (clause 4.5.2). Failures are warnings, once per texture node.
+// Loads ImageTexture files through a resolver, once per file. Urls resolve relative to the file
+// they are written in (base_dir for nodes made in memory); the first url of the list that can be
+// read is used (clause 4.5.2). Missing files are warnings, once per texture node; refusals of the
+// resolver (outside --root, not a regular file, over the size cap) are errors.
 class TextureCache {
  public:
-  explicit TextureCache(std::string base_dir) : base_dir_(std::move(base_dir)) {}
+  TextureCache(std::shared_ptr<Resolver> resolver, std::string base_dir)
+      : resolver_(std::move(resolver)), base_dir_(std::move(base_dir)) {}
   // The texture of an ImageTexture or PixelTexture node, or nullptr when there is none to draw.
   const Texture* get(const Node& texture_node, DiagnosticSink& sink);
 
  private:
+  std::shared_ptr<Resolver> resolver_;
   std::string base_dir_;
   struct CachedFile {
     std::shared_ptr<Texture> texture;  // nullptr when the file could not be read

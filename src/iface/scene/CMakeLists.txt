@@ -8,5 +8,5 @@ add_custom_command(
   COMMENT "Generating the VRML97 node table from vrml97-nodes.tsv")
 
 iface_add_library(iface_scene
-  SOURCES field.cpp node.cpp scene_compare.cpp stats.cpp expand.cpp interpolate.cpp ${_gen}
+  SOURCES field.cpp node.cpp resources.cpp scene_compare.cpp stats.cpp expand.cpp interpolate.cpp ${_gen}
   DEPS iface_base)

@@ -129,7 +129,9 @@ TEST(Files, RootConfinesUrls) {
   test::writeText(dir + "/secret.wrl", "#VRML V2.0 utf8\nPROTO S [] { Group {} }\n");
   test::writeText(dir + "/jail/main.wrl", "#VRML V2.0 utf8\nEXTERNPROTO S [] \"../secret.wrl#S\"\nS {}\n");
   ParseOptions o;
-  o.root_dir = dir + "/jail";
+  ResolverOptions ro;
+  ro.root = dir + "/jail";
+  o.resolver = std::make_shared<FileResolver>(ro);
   auto f = parseFile(dir + "/jail/main.wrl", o);
   EXPECT_THAT(f.lines(dir), ElementsAre("jail/main.wrl:2:18: error: url '../secret.wrl#S' of EXTERNPROTO S resolves outside "
                                         "the --root directory " + std::filesystem::weakly_canonical(dir + "/jail").string()));
