@@ -12,6 +12,21 @@ iface_add_gtest(scene_test
   SOURCES scene/node_table_test.cpp scene/field_test.cpp
   DEPS iface_scene LABELS parser)
 
+# Typed field keys generated from the node table; and the proof that a misspelt one does not
+# compile (the same snippet, spelt right, does: the failure is the name's, not the snippet's).
+iface_add_gtest(fields_test
+  SOURCES scene/fields_test.cpp
+  DEPS iface_scene LABELS parser)
+target_include_directories(fields_test PRIVATE ${CMAKE_BINARY_DIR}/generated)
+foreach(_case right misspelt)
+  set(_define -DIFACE_PROBE_${_case})
+  add_test(NAME FieldKeys.${_case}_name_compiles
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${CMAKE_SOURCE_DIR}/src -I${CMAKE_SOURCE_DIR}
+      -I${CMAKE_BINARY_DIR}/generated ${_define} ${CMAKE_CURRENT_SOURCE_DIR}/scene/fields_compile_probe.cpp)
+  set_tests_properties(FieldKeys.${_case}_name_compiles PROPERTIES LABELS parser TIMEOUT 120)
+endforeach()
+set_tests_properties(FieldKeys.misspelt_name_compiles PROPERTIES WILL_FAIL TRUE)
+
 iface_add_gtest(vrml97_test
   SOURCES vrml97/lexer_test.cpp vrml97/parser_test.cpp vrml97/diagnostics_test.cpp vrml97/files_test.cpp
     vrml97/expand_test.cpp

@@ -1,9 +1,13 @@
 #include "iface/scene/node.h"
 
+#include <cstdio>
+#include <mutex>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "iface/scene/builtin_table.h"
+#include "iface/scene/field_key.h"
 
 namespace iface {
 
@@ -203,14 +207,61 @@ const FieldValue* Node::get(std::string_view name) const {
   return &e->value;
 }
 
+namespace {
+
+std::mutex& unknownFieldMutex() {
+  static std::mutex m;
+  return m;
+}
+
+UnknownFieldHandler& unknownFieldHandler() {
+  static UnknownFieldHandler h;
+  return h;
+}
+
+// The default: say it once per (type, name) on stderr. A library cannot know its caller's
+// diagnostics, and a silent empty value is what hid misspelt names before.
+void reportUnknownFieldOnce(std::string_view type, std::string_view name) {
+  static std::set<std::string> seen;
+  std::string key = std::string(type) + "." + std::string(name);
+  if (!seen.insert(key).second) return;
+  std::fprintf(stderr, "iface: internal error: Node::value(\"%s\"): %s has no field of that name\n",
+               std::string(name).c_str(), std::string(type).c_str());
+}
+
+}  // namespace
+
+UnknownFieldHandler setUnknownFieldHandler(UnknownFieldHandler handler) {
+  std::lock_guard<std::mutex> lock(unknownFieldMutex());
+  std::swap(unknownFieldHandler(), handler);
+  return handler;
+}
+
 const FieldValue& Node::value(std::string_view name) const {
   if (const FieldValue* v = get(name)) return *v;
   int i = findField(name);
   if (i < 0) {
+    // A field the node's type does not have: a misspelt name in the calling code (the parser
+    // never asks for one). Reported, never silent; the value is empty. Code that asks about
+    // fields a type may lack uses findField or get.
+    std::string_view type_name = type ? std::string_view(type->name) : std::string_view("<no type>");
+    {
+      std::lock_guard<std::mutex> lock(unknownFieldMutex());
+      if (unknownFieldHandler()) unknownFieldHandler()(type_name, name);
+      else reportUnknownFieldOnce(type_name, name);
+    }
     static const FieldValue kEmpty;
     return kEmpty;
   }
   return decl(static_cast<std::uint32_t>(i)).default_value;
+}
+
+const FieldValue& fieldValue(const Node& node, const FieldKey& key) {
+  const NodeType* t = node.type;
+  if (!t || !t->builtin || t->name != key.node_type || key.index >= t->fields.size()) return node.value(key.name);
+  const FieldEntry* e = node.entry(key.index);
+  if (e && e->is_ref.empty() && !e->declaration) return e->value;
+  return t->fields[key.index].default_value;
 }
 
 bool Node::set(std::string_view name, FieldValue v) {
