@@ -15,6 +15,7 @@
 #include "exporters/vrml/writer.h"
 #include "iface/anim/runtime.h"
 #include "iface/anim/timeline.h"
+#include "iface/base/resolver.h"
 #include "iface/base/version.h"
 #include "iface/geom/flatten.h"
 #include "iface/rig/morph.h"
@@ -140,6 +141,13 @@ py::object toPython(const std::shared_ptr<PyScene>& owner, const FieldValue& v) 
   return py::none();
 }
 
+// Urls of a parsed scene are read from the file system, confined to `root` when it is given.
+std::shared_ptr<Resolver> fileResolver(const std::string& root) {
+  ResolverOptions ro;
+  ro.root = root;
+  return std::make_shared<FileResolver>(std::move(ro));
+}
+
 std::shared_ptr<PyScene> parse(const std::string& text, const std::string& name, bool externprotos,
                                bool inlines, const std::string& root) {
   auto s = std::make_shared<PyScene>();
@@ -147,7 +155,7 @@ std::shared_ptr<PyScene> parse(const std::string& text, const std::string& name,
   ParseOptions po;
   po.resolve_externprotos = externprotos;
   po.load_inlines = inlines;
-  po.root_dir = root;
+  po.resolver = fileResolver(root);
   s->scene = parseVrml(text, name, po, sink);
   s->diagnostics = diagnosticsOf(sink);
   s->ok = !sink.hasErrors();
@@ -160,7 +168,7 @@ std::shared_ptr<PyScene> parseFile(const std::string& path, bool externprotos, b
   ParseOptions po;
   po.resolve_externprotos = externprotos;
   po.load_inlines = inlines;
-  po.root_dir = root;
+  po.resolver = fileResolver(root);
   s->scene = parseVrmlFile(path, po, sink);
   s->diagnostics = diagnosticsOf(sink);
   s->ok = !sink.hasErrors() && s->scene;

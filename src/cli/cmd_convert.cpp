@@ -184,6 +184,7 @@ int runConvert(int argc, char** argv) {
   DiagnosticSink psink;
   auto scene = parseVrmlFile(args.positionals()[0], po, psink);
   printDiagnostics(psink, args.has("--quiet"));
+  go.resolver = po.resolver;  // textures under the same --root and --max-size as the scene
   DiagnosticSink sink;
   if (psink.hasErrors()) {
     writeResult(result, false, psink, sink, scene.get(), 0);

@@ -172,6 +172,7 @@ int runRender(int argc, char** argv) {
     lenientFrom(args, true, po);
     owned = loadScene(input, po);
     if (!owned) return kExitError;
+    ro.resolver = po.resolver;  // textures under the same --root and --max-size as the scene
     scene = owned.get();
   }
 
@@ -183,6 +184,8 @@ int runRender(int argc, char** argv) {
     img = renderScene(*scene, ro, rsink);
   }
   printDiagnostics(rsink);
+  // A refused resource (a texture outside --root, a device, over the cap) is an error: no picture.
+  if (rsink.hasErrors()) return kExitError;
   std::string err = img.savePng(args.get("--output"));
   if (!err.empty()) {
     std::fprintf(stderr, "iface render: error: %s\n", err.c_str());

@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/render_common.h"
+#include "iface/base/resolver.h"
 #include "iface/render/render.h"
 #include "iface/rig/rig.h"
 
@@ -121,7 +122,7 @@ int runSheet(int argc, char** argv) {
   std::string dir = std::filesystem::path(input).parent_path().string();
   ro.base_dir = dir.empty() ? "." : dir;
   // Every tile shows the same textures: decode them once for the sheet.
-  ro.textures = std::make_shared<TextureCache>(ro.base_dir);
+  ro.textures = std::make_shared<TextureCache>(ro.resolver ? ro.resolver : defaultFileResolver(), ro.base_dir);
 
   Image sheet(static_cast<int>(sheet_w), static_cast<int>(sheet_h), kSheetColor);
   DiagnosticSink rsink;

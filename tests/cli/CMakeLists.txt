@@ -27,3 +27,9 @@ if(IFACE_WITH_GLTF)
     DEPS iface_base LABELS cli TIMEOUT 900)
   add_dependencies(legacy_cli_test iface)
 endif()
+# Resources under --root, FIFOs, devices and size caps through the verbs. The timeout guards
+# against a read that blocks; it is not a speed target.
+iface_add_gtest(resolver_cli_test
+  SOURCES resolver_cli_test.cpp
+  DEPS iface_base LABELS cli TIMEOUT 120)
+add_dependencies(resolver_cli_test iface)

@@ -15,6 +15,7 @@
 
 #include "iface/base/diagnostics.h"
 #include "iface/base/math.h"
+#include "iface/base/resolver.h"
 #include "iface/render/image.h"
 #include "iface/render/texture.h"
 #include "iface/scene/node.h"
@@ -73,8 +74,11 @@ struct RenderOptions {
   // Background colour; when unset, the scene's first Background skyColor, else a neutral grey.
   std::optional<Vec3> background;
   bool transparent_background = false;  // alpha = coverage instead of an opaque background
-  // Directory against which relative texture urls are resolved; when empty, the directory of the
-  // scene's file (Scene::file).
+  // Where texture files come from (confinement and caps are the resolver's); null: a FileResolver
+  // with no root. Relative urls resolve against the file each url is written in.
+  std::shared_ptr<Resolver> resolver;
+  // Directory for the relative texture urls of nodes made in memory (no file); when empty, the
+  // directory of the scene's file (Scene::file).
   std::string base_dir;
   // When set, textures come from this cache (and stay decoded in it for the next render): a
   // contact sheet decodes each image once instead of once per tile.
