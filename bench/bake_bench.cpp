@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   GltfReport report, dense_report;
   GltfOptions opts, dense_opts;
   dense_opts.dense_targets = true;
+  dense_opts.dense_targets_everywhere = true;
   double bake_s = bench::bestOf(runs, [&] {
     DiagnosticSink s;
     report = {};

@@ -23,9 +23,12 @@ struct GltfOptions {
   // (weights, rotations, translations as a fraction of the face's size, scales; iface/bake/baked.h).
   BakeTolerance tolerance;
   int segments = 32;  // tessellation of Sphere, Cylinder and Cone: segments around
-  // Write every morph target densely (no sparse accessors, zeros stored): what other exporters
-  // write; for comparisons (bench/bake_bench).
+  // Write every morph target densely (no sparse accessors, zeros stored): for viewers with
+  // sparse-accessor bugs (docs/viewers.md) and for comparisons (bench/bake_bench). With
+  // dense_targets_everywhere, also every expression on every moving mesh (what exporters without
+  // per-mesh targets write).
   bool dense_targets = false;
+  bool dense_targets_everywhere = false;
 };
 
 // What an export did, for the command's report and the tests.
@@ -42,8 +45,9 @@ struct GltfReport {
 bool sceneToGltf(const Scene& scene, const GltfOptions& opts, std::string& out, GltfReport* report,
                  DiagnosticSink& sink);
 
-// The rig's canonical face with one morph target per expression (in rig order, names in
-// mesh.extras.targetNames), animated by the timeline (nullptr: no animation).
+// The rig's canonical face with, on each mesh the rig moves, one morph target per expression that
+// moves that mesh (in rig order, names in mesh.extras.targetNames), animated by the timeline
+// (nullptr: no animation): one weights channel per mesh.
 bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* timeline, const GltfOptions& opts, std::string& out,
                GltfReport* report, DiagnosticSink& sink);
 

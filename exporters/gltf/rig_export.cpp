@@ -143,16 +143,27 @@ bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOption
   for (std::size_t e = 0; e < ne; ++e)
     for (const MeshDelta& md : rig.expressions()[e].meshes) delta_of[e][md.mesh] = &md;
 
-  // Morph targets on every exported mesh whose points the rig moves (docs/gltf.md).
-  std::vector<int> morph_nodes;
+  // Morph targets on every exported mesh whose points the rig moves, one per expression that moves
+  // that mesh (docs/gltf.md).
+  struct MorphRecord {
+    std::uint32_t mesh;
+    std::vector<int> nodes;
+    bool everything;  // every expression, not only this mesh's
+  };
+  std::vector<MorphRecord> morphed;
   for (ShapeRecord& rec : b.shapes) {
     if (!rec.coord) continue;
     auto mi = mesh_of_coord.find(rec.coord);
     if (mi == mesh_of_coord.end()) continue;
     std::uint32_t m = mi->second;
-    bool moved = false;
-    for (std::size_t e = 0; e < ne; ++e) moved = moved || delta_of[e][m];
-    if (!moved) continue;
+    std::vector<std::uint32_t> moving;
+    for (std::uint32_t e = 0; e < ne; ++e)
+      if (delta_of[e][m] && !delta_of[e][m]->indices.empty()) moving.push_back(e);
+    if (moving.empty()) continue;
+    if (opts.dense_targets_everywhere) {
+      moving.resize(ne);
+      for (std::uint32_t e = 0; e < ne; ++e) moving[e] = e;
+    }
     const std::vector<Vec3>& base_pts = rig.meshes()[m].points;
     const TriMesh& tri = rec.tri;
     tinygltf::Primitive& prim = b.model.meshes[static_cast<std::size_t>(rec.mesh)].primitives[0];
@@ -161,7 +172,7 @@ bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOption
     std::vector<Vec3> base_n = posedVertexNormals(*rec.geometry, tri, base_pts);
     if (!opts.draco) overwrite(b, prim.attributes.at("NORMAL"), base_n);
     tinygltf::Value::Array names;
-    for (std::size_t e = 0; e < ne; ++e) {
+    for (std::uint32_t e : moving) {
       std::vector<Vec3> dpos(tri.positions.size()), dnrm(tri.positions.size());
       if (const MeshDelta* md = delta_of[e][m]) {
         std::vector<Vec3> offset_of(base_pts.size());
@@ -193,8 +204,8 @@ bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOption
     tinygltf::Value::Object extras;
     extras["targetNames"] = tinygltf::Value(names);
     mesh.extras = tinygltf::Value(extras);
-    mesh.weights.assign(ne, 0.0);
-    morph_nodes.insert(morph_nodes.end(), rec.nodes.begin(), rec.nodes.end());
+    mesh.weights.assign(moving.size(), 0.0);
+    morphed.push_back({m, rec.nodes, opts.dense_targets_everywhere});
   }
 
   if (baked) {
@@ -211,15 +222,19 @@ bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOption
       int view = b.addView(values.data(), values.size() * 4);
       return b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, count, type);
     };
-    // The weights channel: one output shared by every node whose mesh has the targets.
-    if (!morph_nodes.empty()) {
-      const BakedTrack& w = baked->weights;
-      int input = times(w.keys);
-      int out_acc = output(w.keyValues(), w.keys.size() * w.comps, TINYGLTF_TYPE_SCALAR);
-      for (int node : morph_nodes) addLinearChannel(anim, input, out_acc, node, "weights");
+    // A weights channel per morphing mesh, on the nodes that show it: the weights of the
+    // expressions that move it, reduced together (one output shared by its nodes).
+    for (const MorphRecord& mr : morphed) {
+      const BakedTrack* w = &baked->weights;
+      if (!mr.everything)
+        for (const BakedMorph& bm : baked->morphs)
+          if (bm.mesh == mr.mesh) w = &bm.weights;
+      int input = times(w->keys);
+      int out_acc = output(w->keyValues(), w->keys.size() * w->comps, TINYGLTF_TYPE_SCALAR);
+      for (int node : mr.nodes) addLinearChannel(anim, input, out_acc, node, "weights");
       if (report) {
-        report->keys_before = baked->frames;
-        report->keys_after = w.keys.size();
+        report->keys_before += baked->frames;
+        report->keys_after += w->keys.size();
       }
     }
     // Rigid changes on the glTF nodes of each Transform (docs/gltf.md): without a split, the

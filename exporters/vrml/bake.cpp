@@ -23,7 +23,7 @@ class VrmlBaker {
 
   std::unique_ptr<Scene> run() {
     const std::size_t ne = rig_.expressions().size();
-    if (baked_.weights.comps != ne || (!o_.compact && baked_.morphs.size() && baked_.morphs[0].points.keys.empty())) {
+    if (baked_.expressions != ne || (!o_.compact && baked_.morphs.size() && baked_.morphs[0].points.keys.empty())) {
       sink_.error({}, "bake: the baked animation was not made from this rig for this form");
       return nullptr;
     }

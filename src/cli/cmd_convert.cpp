@@ -18,6 +18,8 @@ std::vector<OptionSpec> gltfOutputOptions() {
           {"--draco", "", false, false, "", "compress base meshes with Draco (KHR_draco_mesh_compression)"},
           {"--meshopt", "", false, false, "", "compress everything with meshoptimizer (EXT_meshopt_compression, "
                                               "KHR_mesh_quantization)"},
+          {"--dense-targets", "", false, false, "", "store every morph target densely (no sparse or data-less "
+                                                    "accessors), for viewers with sparse-accessor bugs (docs/viewers.md)"},
           {"--quiet", "-q", false, false, "", "do not print warnings"}};
 }
 
@@ -35,6 +37,7 @@ bool gltfOptionsFrom(const Args& args, GltfOptions& o) {
   }
   o.draco = args.has("--draco");
   o.meshopt = args.has("--meshopt");
+  o.dense_targets = args.has("--dense-targets");
   if (o.draco && o.meshopt) {
     args.usageError("choose --draco or --meshopt, not both");
     return false;

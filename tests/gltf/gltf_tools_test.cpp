@@ -96,8 +96,9 @@ TEST_F(ToolsRig, ThreeJsPlaysWhatIfaceWeightsPrints) {
   }
   json got = inspect(glb, "--times " + times);
   ASSERT_EQ(got["meshes"].size(), 1u);
-  EXPECT_EQ(got["meshes"][0]["morphTargets"], 3);
-  EXPECT_EQ(got["meshes"][0]["targetNames"], json::array({"a", "b", "t"}));
+  // Only the expressions that move the mesh are its targets: a and b, not the head turn t.
+  EXPECT_EQ(got["meshes"][0]["morphTargets"], 2);
+  EXPECT_EQ(got["meshes"][0]["targetNames"], json::array({"a", "b"}));
   const auto& frames = weights["frames"];
   const double tol = 0.001 + 1e-6;  // the reduction tolerance (weight)
   for (std::size_t i = 0; i < ts.size(); ++i) {
@@ -108,7 +109,7 @@ TEST_F(ToolsRig, ThreeJsPlaysWhatIfaceWeightsPrints) {
     std::size_t f1 = std::min(f0 + 1, frames.size() - 1);
     double u = f - static_cast<double>(f0);
     const auto& sample = got["samples"][i];
-    for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 2; ++k) {  // targets a, b are the rig's expressions 0 and 1
       double a = frames[f0]["weights"][k], b = frames[f1]["weights"][k];
       double expect = a + (b - a) * (u < 1e-9 ? 0 : u);
       EXPECT_NEAR(sample["weights"][k].get<double>(), expect, tol) << "t=" << t << " target " << k;
@@ -143,7 +144,7 @@ TEST_F(ToolsRig, DracoAndMeshoptDecodeToTheSameVertices) {
         EXPECT_NEAR(m["morphPosition"][t][i].get<double>(), plain["morphPosition"][t][i].get<double>(), 1.0 / 32768)
             << mode;
     for (std::size_t s = 0; s < 2; ++s)
-      for (std::size_t k = 0; k < 3; ++k)
+      for (std::size_t k = 0; k < 2; ++k)  // the mesh's targets a and b
         EXPECT_NEAR(got[mode]["samples"][s]["weights"][k].get<double>(), got[""]["samples"][s]["weights"][k].get<double>(),
                     1e-4)
             << mode;
@@ -268,6 +269,7 @@ TEST(GltfBrowser, ChromiumPlaysTheBakedSampleHead) {
   auto w = test::run(iface() + " weights " + dir + "/head.rig" + anim + " --json");
   ASSERT_EQ(w.status, 0) << w.err;
   const json frames = json::parse(w.out)["frames"];
+  const std::vector<std::string> names = json::parse(w.out)["names"];
   const std::vector<double> times = {0.5, 1.27, 2.05, 3.9};  // Unit: seconds; most between frames.
   double plain_covered = -1;
   for (std::string mode : {"", "--draco", "--meshopt"}) {
@@ -291,10 +293,13 @@ TEST(GltfBrowser, ChromiumPlaysTheBakedSampleHead) {
       double u = x - static_cast<double>(f0);
       const json& a = frames[f0]["weights"];
       const json& b = frames[f1]["weights"];
-      ASSERT_EQ(f["weights"].size(), a.size());
+      // The targets by name: the 10 expressions that move points (the other 7 are rigid).
+      EXPECT_EQ(f["weights"].size(), 10u);
       for (std::size_t k = 0; k < a.size(); ++k) {
+        const std::string name = names[k];
+        if (!f["weights"].contains(name)) continue;
         double expect = a[k].get<double>() + (b[k].get<double>() - a[k].get<double>()) * u;
-        EXPECT_NEAR(f["weights"][k].get<double>(), expect, 0.001 + 1e-4) << "t=" << times[i] << " target " << k;
+        EXPECT_NEAR(f["weights"][name].get<double>(), expect, 0.001 + 1e-4) << "t=" << times[i] << " target " << name;
       }
       // The face fills a good part of the frame; the compressed files draw the same face.
       double covered = f["covered"];

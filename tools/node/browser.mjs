@@ -5,7 +5,8 @@
 //
 // usage: node browser.mjs FILE.glb --times t1,t2,... [--shots DIR] [--size N]
 // prints JSON: {"renderer": ..., "errors": [...], "meshes": N, "frames": [{"time", "weights",
-//   "covered", "changed"}]} where weights are the first morphing mesh's influences, covered is the
+//   "covered", "changed"}]} where weights are the morph influences by target name over every
+//   morphing mesh (each mesh carries only the targets that move it), covered is the
 //   fraction of pixels the model covers and changed the fraction that differ from the frame before.
 import fs from 'node:fs';
 import path from 'node:path';
@@ -73,12 +74,18 @@ window.play = async (times) => {
     a.clampWhenFinished = true;
     a.play();
   }
-  let morph = null;
+  const morphs = [];
   let meshes = 0;
   gltf.scene.traverse((o) => {
     if (o.isMesh) meshes++;
-    if (!morph && o.isMesh && o.morphTargetInfluences) morph = o;
+    if (o.isMesh && o.morphTargetInfluences && o.morphTargetDictionary) morphs.push(o);
   });
+  const influences = () => {
+    const w = {};
+    for (const o of morphs)
+      for (const [name, i] of Object.entries(o.morphTargetDictionary)) w[name] = o.morphTargetInfluences[i];
+    return w;
+  };
   const n = canvas.width * canvas.height;
   let previous = null;
   const frames = [];
@@ -94,7 +101,7 @@ window.play = async (times) => {
       if (previous && (px[4 * i] !== previous[4 * i] || px[4 * i + 1] !== previous[4 * i + 1] || px[4 * i + 2] !== previous[4 * i + 2])) changed++;
     }
     previous = px;
-    frames.push({ time: t, weights: morph ? Array.from(morph.morphTargetInfluences) : [], covered: covered / n,
+    frames.push({ time: t, weights: influences(), covered: covered / n,
                   changed: changed / n, png: canvas.toDataURL('image/png') });
   }
   return { renderer: info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER),

@@ -119,7 +119,8 @@ std::unique_ptr<BakedAnimation> BakedAnimation::make(const FaceRig& rig, const a
     if (!m.is_normal) diag = std::max<double>(diag, m.diagonal);
   b->face_size = diag > 0 ? diag : 1;
 
-  // Weights: all together, and each expression's own curve.
+  // Weights: each expression's own curve, and below those of each moving mesh together.
+  b->expressions = ne;
   b->weights.comps = ne;
   b->weights.values = tl.weights;
   b->weights.keys = reduceLinear(tl.weights, tl.frames, ne, tolerance.weight);
@@ -152,6 +153,12 @@ std::unique_ptr<BakedAnimation> BakedAnimation::make(const FaceRig& rig, const a
         }
     if (morph.expressions.empty()) continue;
     morph.moved.assign(moved.begin(), moved.end());
+    const std::size_t n = morph.expressions.size();
+    morph.weights.comps = n;
+    morph.weights.values.resize(tl.frames * n);
+    for (std::size_t f = 0; f < tl.frames; ++f)
+      for (std::size_t k = 0; k < n; ++k) morph.weights.values[f * n + k] = tl.frame(f)[morph.expressions[k]];
+    morph.weights.keys = reduceLinear(morph.weights.values, tl.frames, n, tolerance.weight);
     b->morphs.push_back(std::move(morph));
   }
   // Fields (sampled with the rigid tracks, from the same poses).

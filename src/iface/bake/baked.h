@@ -63,6 +63,9 @@ struct BakedMorph {
   std::uint32_t mesh = 0;
   std::vector<std::uint32_t> expressions;  // the expressions that move it, in rig order
   std::vector<std::uint32_t> moved;        // point indices any of them moves, increasing
+  // The weights of `expressions` (frames x their count), reduced together: what moves this mesh
+  // (one glTF weights channel).
+  BakedTrack weights;
   // With BakeContent::points: the moved points (3 per index in `moved`), reduced within the
   // position tolerance; otherwise empty.
   BakedTrack points;
@@ -109,7 +112,9 @@ class BakedAnimation {
   // tolerance.position in scene units.
   double positionTolerance() const { return tolerance.position * face_size; }
 
-  // All weights, frames x expressions (the timeline's), reduced together (one glTF channel).
+  std::size_t expressions = 0;  // the rig's expression count
+  // All weights, frames x expressions (the timeline's), reduced together: one channel for meshes
+  // that carry every expression (GltfOptions::dense_targets_everywhere).
   BakedTrack weights;
   std::vector<BakedWeight> expression_weights;  // in rig order
   std::vector<BakedMorph> morphs;               // in mesh order
