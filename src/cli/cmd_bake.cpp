@@ -7,6 +7,7 @@
 #include "cli/common.h"
 #include "exporters/vrml/bake.h"
 #include "exporters/vrml/writer.h"
+#include "iface/base/file_io.h"
 #if IFACE_HAVE_GLTF
 #include "cli/gltf_common.h"
 #endif
@@ -23,7 +24,7 @@ int runBake(int argc, char** argv) {
   std::vector<OptionSpec> opts = animationOptions(true);
 #if IFACE_HAVE_GLTF
   for (OptionSpec o : gltfOutputOptions()) {
-    if (o.name == "--output") o.help = "the .glb (binary), .gltf (JSON with embedded data) or .wrl (VRML97) to write";
+    if (o.name == "--output") o.help = "the .glb (binary), .gltf (JSON with embedded data), .wrl (VRML97) or .wrl.gz to write";
     opts.push_back(o);
   }
 #else
@@ -40,19 +41,21 @@ int runBake(int argc, char** argv) {
                                                      "(smaller; needs ECMAScript)"});
   Args args("bake",
             "RIG --actions FILE... [--expressions FILE...] --script FILE [--fps N] [--duration S] [--seed N] "
-            "-o OUT.glb|OUT.gltf|OUT.wrl",
+            "-o OUT.glb|OUT.gltf|OUT.wrl|OUT.wrl.gz",
             "Plays the scene script (as `iface weights` does, with the same inputs and options) and bakes it.\n"
             ".glb/.gltf: every expression of the rig becomes a morph target (sparse where smaller), the\n"
             "weight timeline a LINEAR `weights` channel with keyframes reduced within the tolerance, and\n"
             "rigid changes node rotation/translation/scale channels (docs/gltf.md).\n"
             ".wrl: the canonical face with a TimeSensor, a CoordinateInterpolator per moving mesh (a\n"
             "NormalInterpolator for explicit normals), Orientation/Position interpolators for moving\n"
-            "transforms and the ROUTEs between them: a file any VRML97 browser plays (docs/vrml-bake.md).",
+            "transforms and the ROUTEs between them: a file any VRML97 browser plays (docs/vrml-bake.md);\n"
+            ".wrl.gz: the same, gzip-compressed (VRML97 browsers read gzip).",
             opts);
   if (!args.parse(argc, argv)) return kExitUsage;
   if (args.helpRequested()) return kExitOk;
   std::string out = args.get("--output");
-  bool to_vrml = endsWith(out, ".wrl");
+  const bool gzipped = endsWith(out, ".wrl.gz");
+  bool to_vrml = endsWith(out, ".wrl") || gzipped;
   // One meaning for each tolerance, whatever the output (iface/bake/baked.h).
   BakeTolerance tolerance;
   for (auto [name, field] : {std::pair{"--tolerance", &tolerance.position}, std::pair{"--weight-tolerance", &tolerance.weight},
@@ -89,6 +92,7 @@ int runBake(int argc, char** argv) {
     printDiagnostics(sink, args.has("--quiet"));
     if (!scene) return kExitError;
     std::string text = writeVrml(*scene);
+    if (gzipped) text = gzipCompress(text);
     if (!writeOutput(out, text, "bake")) return kExitError;
     std::fprintf(stderr, "iface bake: %zu frames -> %zu interpolators with %zu keys (tolerance %g scene units)%s -> %s (%zu bytes)\n",
                  report.frames, report.interpolators, report.keys, report.tolerance, vo.compact ? ", compact" : "",

@@ -178,6 +178,22 @@ TEST_F(BakeWrl, ParsesAndCastleReadsIt) {
   }
 }
 
+// -o X.wrl.gz writes the same file gzip-compressed (RFC 1952), which VRML97 browsers read.
+TEST_F(BakeWrl, GzipOutputIsTheSameFileCompressed) {
+  std::string plain = dir_ + "/g.wrl", gz = dir_ + "/g.wrl.gz";
+  ASSERT_EQ(test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + plain + " --loop").status, 0);
+  ASSERT_EQ(test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + gz + " --loop").status, 0);
+  std::string a = test::readText(plain), b = test::readText(gz);
+  ASSERT_GT(b.size(), 2u);
+  EXPECT_EQ(static_cast<unsigned char>(b[0]), 0x1f);
+  EXPECT_EQ(static_cast<unsigned char>(b[1]), 0x8b);
+  EXPECT_LT(b.size(), a.size() / 3);
+  auto inflated = test::run("gzip -dc " + gz);
+  EXPECT_TRUE(inflated.out == a) << "the inflated file differs from the plain bake";
+  auto c = test::run(iface() + " check " + gz);
+  EXPECT_EQ(c.status, 0) << c.err;
+}
+
 // The baked interpolators, evaluated with the spec's rules, give the rig's pose at every frame
 // within the tolerance.
 TEST_F(BakeWrl, InterpolatorsPlayTheTimelineWithinTolerance) {
