@@ -1,8 +1,9 @@
 // Bake benchmark (issue: glTF export, performance): a 60 s, 30 fps animation of a face baked to
 // glTF — time, and file size against a dense-morph export of the same animation (every target
 // stored in full, as exporters without sparse accessors write it), both measured in this run.
-// The face is Jane (../shared/faces/facegen, with the BLE of samples/facegen/jane-ble.txt) when
-// present, else the project's sample head.
+// The faces: the project's sample head (the demo) and Jane (../shared/faces/facegen, with the BLE of
+// samples/facegen/jane-ble.txt) when present; each plain and with --meshopt, as ratios to the
+// dense-morph export of the same animation.
 //
 // usage: bake_bench [--shared DIR] [--runs N]
 #include <cstdio>
@@ -35,56 +36,73 @@ int main(int argc, char** argv) {
   std::string tmp = std::string(IFACE_BINARY_DIR) + "/bench-tmp";
   std::string src = IFACE_SOURCE_DIR;
   fs::create_directories(tmp);
-  std::string rig_path = tmp + "/bake-face.rig", face = "sample head";
+  // The faces: the sample head always, Jane when ../shared has her.
+  struct Face {
+    std::string name, rig;
+  };
+  std::vector<Face> faces;
+  if (std::system((bin + " extract --dir " + std::string(IFACE_BINARY_DIR) + "/samples/head -o " + tmp +
+                   "/bake-head.rig 2>/dev/null").c_str()) == 0)
+    faces.push_back({"sample head (demo)", tmp + "/bake-head.rig"});
   std::string tri = shared + "/faces/facegen/Jane.tri";
-  int rc;
-  if (fs::exists(tri)) {
-    face = "Jane (FaceGen, 5850 vertices)";
-    rc = std::system((bin + " import-tri " + tri + " -o " + tmp + "/jane-bake --head-rotations 30 2>/dev/null && " + bin +
-                      " extract --dir " + tmp + "/jane-bake --order " + src + "/samples/facegen/jane-ble.txt -o " + rig_path +
-                      " 2>/dev/null")
-                         .c_str());
-  } else {
-    rc = std::system((bin + " extract --dir " + std::string(IFACE_BINARY_DIR) + "/samples/head -o " + rig_path + " 2>/dev/null").c_str());
-  }
-  if (rc != 0) {
-    std::fprintf(stderr, "bake_bench: could not make the rig\n");
+  if (fs::exists(tri) &&
+      std::system((bin + " import-tri " + tri + " -o " + tmp + "/jane-bake --head-rotations 30 2>/dev/null && " + bin +
+                   " extract --dir " + tmp + "/jane-bake --order " + src + "/samples/facegen/jane-ble.txt -o " + tmp +
+                   "/bake-jane.rig 2>/dev/null")
+                      .c_str()) == 0)
+    faces.push_back({"Jane (FaceGen, 5850 vertices)", tmp + "/bake-jane.rig"});
+  if (faces.empty()) {
+    std::fprintf(stderr, "bake_bench: could not make a rig\n");
     return 1;
   }
-  DiagnosticSink sink;
-  auto rig = FaceRig::load(rig_path, sink);
-  anim::AnimationFiles files;
-  for (const auto& e : fs::directory_iterator(src + "/samples/anim"))
-    if (e.path().extension() == ".act") files.action_files.push_back(e.path().string());
-  files.expression_files = {src + "/samples/anim/expressions.set"};
-  files.script_file = src + "/samples/anim/demo.script";
-  auto animation = anim::loadAnimation(rig->expressionNames(), files, sink);
-  if (!rig || !animation) {
-    std::fprintf(stderr, "%s", sink.formatAll().c_str());
-    return 1;
+  for (const Face& face : faces) {
+    DiagnosticSink sink;
+    auto rig = FaceRig::load(face.rig, sink);
+    if (!rig) {
+      std::fprintf(stderr, "%s", sink.formatAll().c_str());
+      return 1;
+    }
+    anim::AnimationFiles files;
+    for (const auto& e : fs::directory_iterator(src + "/samples/anim"))
+      if (e.path().extension() == ".act") files.action_files.push_back(e.path().string());
+    files.expression_files = {src + "/samples/anim/expressions.set"};
+    files.script_file = src + "/samples/anim/demo.script";
+    auto animation = anim::loadAnimation(rig->expressionNames(), files, sink);
+    if (!animation) {
+      std::fprintf(stderr, "%s", sink.formatAll().c_str());
+      return 1;
+    }
+    anim::WeightTimeline tl;
+    double timeline_s = bench::bestOf(runs, [&] { tl = anim::renderTimeline(animation->library, *animation->script, 30, 60); });
+    // The baseline: every expression a dense target of every moving mesh (what exporters without
+    // sparse accessors or per-mesh targets write), the same animation.
+    GltfOptions dense_opts;
+    dense_opts.dense_targets = true;
+    dense_opts.dense_targets_everywhere = true;
+    std::string dense;
+    double dense_s = bench::bestOf(runs, [&] {
+      DiagnosticSink s;
+      rigToGltf(*rig, &tl, dense_opts, dense, nullptr, s);
+    });
+    std::printf("bake of %s: 60 s at 30 fps = %zu frames, %zu expressions; weight timeline %.1f ms\n", face.name.c_str(),
+                tl.frames, tl.names.size(), timeline_s * 1e3);
+    std::printf("  dense-morph export (baseline): %.3f MB, %.1f ms\n", dense.size() / 1e6, dense_s * 1e3);
+    for (bool meshopt : {false, true}) {
+      GltfOptions opts;
+      opts.meshopt = meshopt;
+      GltfReport report;
+      std::string out;
+      double bake_s = bench::bestOf(runs, [&] {
+        DiagnosticSink s;
+        report = {};
+        rigToGltf(*rig, &tl, opts, out, &report, s);
+      });
+      std::printf("  %-9s %.3f MB = %.3f x the dense-morph export; %zu morph targets (%zu sparse), weights keys %zu -> %zu; "
+                  "%.1f ms (%.2f x)\n",
+                  meshopt ? "--meshopt" : "plain", out.size() / 1e6, static_cast<double>(out.size()) / dense.size(),
+                  report.morph_targets, report.sparse_targets, report.keys_before, report.keys_after, bake_s * 1e3,
+                  bake_s / dense_s);
+    }
   }
-  anim::WeightTimeline tl;
-  double timeline_s = bench::bestOf(runs, [&] { tl = anim::renderTimeline(animation->library, *animation->script, 30, 60); });
-  std::string out, dense;
-  GltfReport report, dense_report;
-  GltfOptions opts, dense_opts;
-  dense_opts.dense_targets = true;
-  dense_opts.dense_targets_everywhere = true;
-  double bake_s = bench::bestOf(runs, [&] {
-    DiagnosticSink s;
-    report = {};
-    rigToGltf(*rig, &tl, opts, out, &report, s);
-  });
-  double dense_s = bench::bestOf(runs, [&] {
-    DiagnosticSink s;
-    dense_report = {};
-    rigToGltf(*rig, &tl, dense_opts, dense, &dense_report, s);
-  });
-  std::printf("bake of %s: 60 s at 30 fps = %zu frames, %zu expressions\n", face.c_str(), tl.frames, tl.names.size());
-  std::printf("  weight timeline (animator): %.1f ms\n", timeline_s * 1e3);
-  std::printf("  bake to glTF: %.1f ms; %zu morph targets (%zu sparse), weights keys %zu -> %zu (tolerance 0.001)\n",
-              bake_s * 1e3, report.morph_targets, report.sparse_targets, report.keys_before, report.keys_after);
-  std::printf("  file size: %.2f MB sparse vs %.2f MB dense-morph export (ratio %.2f); dense bake %.1f ms\n",
-              out.size() / 1e6, dense.size() / 1e6, static_cast<double>(out.size()) / dense.size(), dense_s * 1e3);
   return 0;
 }
