@@ -68,6 +68,7 @@ class Builder {
   void exportAnimation();
   std::vector<AnimTrack> tracks;
   std::set<const Node*> animated_nodes;     // TimeSensors and interpolators that are converted
+  std::set<const Node*> event_started;      // TimeSensors started by events (not from load)
   std::set<const Route*> converted_routes;
   std::map<const Node*, int> material_of_vrml;  // Material node -> glTF material
 

@@ -325,6 +325,46 @@ TEST(GltfVrmlAnimation, AWorldProximitySensorStartsAtLoad) {
   EXPECT_THAT(room.sink.formatAll(), ::testing::HasSubstr("ProximitySensor 'Start' is not carried"));
 }
 
+// TimeSensors that all run from load play together in a VRML browser: one glTF animation over
+// the least common multiple of their cycles (2 s), the 1 s loop repeated; a sensor started by a
+// click stays a clip of its own.
+TEST(GltfVrmlAnimation, SensorsRunningFromLoadAreOneClip) {
+  auto e = convert(
+      "DEF A Transform { children Shape { geometry Box {} } }\n"
+      "DEF B Transform { children Shape { geometry Box {} } }\n"
+      "DEF C Transform { children [ DEF Touch TouchSensor {} Shape { geometry Box {} } ] }\n"
+      "DEF Fast TimeSensor { cycleInterval 1 loop TRUE }\n"
+      "DEF Slow TimeSensor { cycleInterval 2 loop TRUE }\n"
+      "DEF Click TimeSensor { cycleInterval 3 }\n"
+      "DEF MoveA PositionInterpolator { key [ 0 1 ] keyValue [ 0 0 0, 1 0 0 ] }\n"
+      "DEF MoveB PositionInterpolator { key [ 0 1 ] keyValue [ 0 0 0, 0 1 0 ] }\n"
+      "DEF MoveC PositionInterpolator { key [ 0 1 ] keyValue [ 0 0 0, 0 0 1 ] }\n"
+      "ROUTE Fast.fraction_changed TO MoveA.set_fraction\nROUTE MoveA.value_changed TO A.set_translation\n"
+      "ROUTE Slow.fraction_changed TO MoveB.set_fraction\nROUTE MoveB.value_changed TO B.set_translation\n"
+      "ROUTE Touch.touchTime TO Click.set_startTime\n"
+      "ROUTE Click.fraction_changed TO MoveC.set_fraction\nROUTE MoveC.value_changed TO C.set_translation\n");
+  ASSERT_EQ(e.model.animations.size(), 2u);
+  const auto& both = e.model.animations[0];
+  EXPECT_EQ(both.name, "Fast+Slow");
+  ASSERT_EQ(both.channels.size(), 2u);
+  // Fast: 0 -> 1 in each second, twice; the second cycle's first key just after 1 s.
+  int fast_channel = -1;
+  for (std::size_t c = 0; c < both.channels.size(); ++c)
+    if (e.model.nodes[static_cast<std::size_t>(both.channels[c].target_node)].name == "A") fast_channel = static_cast<int>(c);
+  ASSERT_GE(fast_channel, 0);
+  const auto& fast = both.samplers[static_cast<std::size_t>(both.channels[static_cast<std::size_t>(fast_channel)].sampler)];
+  auto t = read<float>(e.model, fast.input);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(t[0], 0.0f);
+  EXPECT_EQ(t[1], 1.0f);
+  EXPECT_GT(t[2], 1.0f);
+  EXPECT_NEAR(t[2], 1.0f, 1e-6);
+  EXPECT_EQ(t[3], 2.0f);
+  auto v = read<float>(e.model, fast.output);
+  EXPECT_EQ(v, (std::vector<float>{0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0}));
+  EXPECT_EQ(e.model.animations[1].name, "Click");
+}
+
 TEST(GltfVrmlAnimation, MaterialColourThroughAnimationPointer) {
   auto e = convert(
       "Shape { appearance Appearance { material DEF M Material { diffuseColor 1 0 0 } } geometry Sphere {} }\n"

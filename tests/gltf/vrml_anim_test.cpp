@@ -53,15 +53,15 @@ int validatorErrors(const std::string& file) {
 
 // The scene at time t as a VRML97 browser shows it: every TimeSensor running from time 0 (the
 // glTF clips start at 0 too), each interpolator it drives evaluated at its fraction (clause 6.50,
-// 4.6.8), and the value routed to its target field. With `only_sensor`, just the TimeSensor of
-// that DEF name runs (the others stay at their initial values, as in a browser before a click).
+// 4.6.8), and the value routed to its target field. With `only_sensor`, just the TimeSensors of
+// those DEF names ("A" or "A+B", as a clip of sensors running together is named) run (the others stay at their initial values, as in a browser before a click).
 void animateTo(Scene& s, double t, const std::string& only_sensor = "") {
   std::map<const Node*, float> fraction;
   for (const Statement& st : s.root.statements) {
     if (st.kind != Statement::Kind::kRoute) continue;
     const Route& r = *st.route;
     if (!r.from || !r.to || r.from->type->name != "TimeSensor" || r.from_event != "fraction_changed") continue;
-    if (!only_sensor.empty() && r.from->def_name != only_sensor) continue;
+    if (!only_sensor.empty() && ("+" + only_sensor + "+").find("+" + r.from->def_name + "+") == std::string::npos) continue;
     double cycle = r.from->value("cycleInterval").asTime();
     fraction[r.to] = timeSensorFraction(t, 0, cycle, r.from->value("loop").asBool());
   }
@@ -409,12 +409,20 @@ TEST(VrmlAnimationIn, CorpusFilesPlayLikeTheirVrml) {
     } else {
       for (std::size_t c = 0; c < clips.size(); ++c) {
         std::string name = clips[c]["name"];
-        ASSERT_TRUE(cycles.count(name)) << "clip " << name << " is no TimeSensor of the file";
+        // A clip of sensors that run together from load is named "A+B+...".
+        std::stringstream parts(name);
+        for (std::string part; std::getline(parts, part, '+');)
+          ASSERT_TRUE(cycles.count(part)) << "clip " << name << ": " << part << " is no TimeSensor of the file";
         runs.push_back({static_cast<int>(c), name});
       }
     }
     for (const auto& [clip, sensor] : runs) {
-      double cycle = sensor.empty() ? shortest : cycles[sensor];
+      double cycle = shortest;
+      if (!sensor.empty()) {
+        cycle = 1e9;
+        std::stringstream parts(sensor);
+        for (std::string part; std::getline(parts, part, '+');) cycle = std::min(cycle, cycles[part]);
+      }
       if (cycle <= 0 || cycle >= 1e9) continue;
       // Within the first cycle (no clip wraps).
       std::vector<double> times = {0.3 * cycle, 0.6 * cycle, 0.9 * cycle};
