@@ -122,14 +122,25 @@ bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOption
   NodeKeys keys = computeNodeKeys(canon);
   const std::size_t ne = rig.expressions().size();
 
-  // Morph targets on every exported mesh whose points the rig moves (docs/gltf.md): the rig's own
-  // render meshes and sparse deltas (buildMorphTargets), matched to the exported shapes by the
-  // geometry node's key. Both build the triangles from the same node with the same options, so the
-  // vertices line up one to one; a count that differs is a bug, reported rather than exported wrong.
+  // Each expression's offsets per rig mesh: the expressions that move a mesh are its targets.
+  std::vector<std::vector<const MeshDelta*>> delta_of(ne, std::vector<const MeshDelta*>(rig.meshes().size(), nullptr));
+  for (std::size_t e = 0; e < ne; ++e)
+    for (const MeshDelta& md : rig.expressions()[e].meshes) delta_of[e][md.mesh] = &md;
+
+  // Morph targets on every exported mesh whose points the rig moves, one per expression that moves
+  // that mesh (docs/gltf.md): the rig's own render meshes and sparse deltas (buildMorphTargets),
+  // matched to the exported shapes by the geometry node's key. Both build the triangles from the
+  // same node with the same options, so the vertices line up one to one; a count that differs is a
+  // bug, reported rather than exported wrong.
   const MorphTargets morph = buildMorphTargets(rig);
   std::unordered_map<std::string, const MorphMesh*> morph_of_geometry;
   for (const MorphMesh& mm : morph.meshes) morph_of_geometry.emplace(mm.geometry_key, &mm);
-  std::vector<int> morph_nodes;
+  struct MorphRecord {
+    std::uint32_t mesh;
+    std::vector<int> nodes;
+    bool everything;  // every expression, not only this mesh's
+  };
+  std::vector<MorphRecord> morphed;
   for (ShapeRecord& rec : b.shapes) {
     if (!rec.coord || !rec.geometry) continue;
     auto gk = keys.key_of.find(rec.geometry);
@@ -137,6 +148,7 @@ bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOption
     auto mi = morph_of_geometry.find(gk->second);
     if (mi == morph_of_geometry.end()) continue;
     const MorphMesh& mm = *mi->second;
+    const std::uint32_t m = mm.rig_mesh;
     const std::size_t nv = rec.tri.positions.size();
     if (mm.positions.size() != nv || mm.normals.size() != nv) {
       sink.error(rec.geometry->loc, "internal: the morph targets of '" + mm.key + "' have " +
@@ -144,14 +156,22 @@ bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOption
                                         std::to_string(nv));
       return false;
     }
+    std::vector<std::uint32_t> moving;
+    for (std::uint32_t e = 0; e < ne; ++e)
+      if (delta_of[e][m] && !delta_of[e][m]->indices.empty()) moving.push_back(e);
+    if (moving.empty()) continue;
+    if (opts.dense_targets_everywhere) {
+      moving.resize(ne);
+      for (std::uint32_t e = 0; e < ne; ++e) moving[e] = e;
+    }
     tinygltf::Primitive& prim = b.model.meshes[static_cast<std::size_t>(rec.mesh)].primitives[0];
     // Base normals: the static conversion's (the same normals computation as the rig's posed
     // ones, so unmoved vertices get exactly zero normal deltas).
     std::vector<const MorphTarget*> target_of(ne, nullptr);
     for (const MorphTarget& t : mm.targets) target_of[t.expression] = &t;
     tinygltf::Value::Array names;
-    for (std::size_t e = 0; e < ne; ++e) {
-      // glTF wants every target of a mesh, dense in count: zeros plus the sparse deltas.
+    for (std::uint32_t e : moving) {
+      // Zeros plus the sparse deltas; targetAccessor stores them sparse or dense.
       std::vector<Vec3> dpos(nv), dnrm(nv);
       if (const MorphTarget* t = target_of[e]) {
         for (std::size_t k = 0; k < t->positions.vertices.size(); ++k) dpos[t->positions.vertices[k]] = t->positions.deltas[k];
@@ -172,8 +192,8 @@ bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOption
     tinygltf::Value::Object extras;
     extras["targetNames"] = tinygltf::Value(names);
     mesh.extras = tinygltf::Value(extras);
-    mesh.weights.assign(ne, 0.0);
-    morph_nodes.insert(morph_nodes.end(), rec.nodes.begin(), rec.nodes.end());
+    mesh.weights.assign(moving.size(), 0.0);
+    morphed.push_back({m, rec.nodes, opts.dense_targets_everywhere});
   }
 
   if (baked) {
@@ -190,15 +210,19 @@ bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOption
       int view = b.addView(values.data(), values.size() * 4);
       return b.addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, count, type);
     };
-    // The weights channel: one output shared by every node whose mesh has the targets.
-    if (!morph_nodes.empty()) {
-      const BakedTrack& w = baked->weights;
-      int input = times(w.keys);
-      int out_acc = output(w.keyValues(), w.keys.size() * w.comps, TINYGLTF_TYPE_SCALAR);
-      for (int node : morph_nodes) addLinearChannel(anim, input, out_acc, node, "weights");
+    // A weights channel per morphing mesh, on the nodes that show it: the weights of the
+    // expressions that move it, reduced together (one output shared by its nodes).
+    for (const MorphRecord& mr : morphed) {
+      const BakedTrack* w = &baked->weights;
+      if (!mr.everything)
+        for (const BakedMorph& bm : baked->morphs)
+          if (bm.mesh == mr.mesh) w = &bm.weights;
+      int input = times(w->keys);
+      int out_acc = output(w->keyValues(), w->keys.size() * w->comps, TINYGLTF_TYPE_SCALAR);
+      for (int node : mr.nodes) addLinearChannel(anim, input, out_acc, node, "weights");
       if (report) {
-        report->keys_before = baked->frames;
-        report->keys_after = w.keys.size();
+        report->keys_before += baked->frames;
+        report->keys_after += w->keys.size();
       }
     }
     // Rigid changes on the glTF nodes of each Transform (docs/gltf.md): without a split, the
