@@ -668,14 +668,15 @@ class Parser {
       std::string set = extensionSetOfNode(type_name);
       std::string msg = "unknown node type '" + std::string(type_name) + "'" +
                         (set.empty() ? suggestion(type_name, knownTypeNames(ctx)) : extensionNote(set));
-      if (lenient()) {
+      skipWs();
+      // Lenient: a node of unknown type is skipped; a word not followed by '{' is no node at all.
+      if (lenient() && p_ < end_ && *p_ == '{') {
         warning(type_at, msg + ": skipped with its body");
         dropped(DroppedItem::Kind::kNode, std::string(type_name), set, loc(type_at));
       } else {
         error(type_at, msg);
       }
       *ok = false;
-      skipWs();
       if (p_ < end_ && *p_ == '{') {
         // Everything inside is skipped too: DEF names made there stay usable (one error per
         // mistake), but a ROUTE to them is dropped in lenient reads.

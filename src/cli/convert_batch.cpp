@@ -106,7 +106,10 @@ std::vector<BatchFile> collectBatchFiles(const std::vector<std::string>& inputs,
         if (ec) break;
         std::string stem;
         if (!it->is_regular_file(ec) || !isVrmlName(it->path().filename().string(), stem)) continue;
-        fs::path rel = fs::relative(it->path(), root, ec);
+        // The path below the directory as listed (not through the symbolic links, which may
+        // point anywhere).
+        fs::path rel = it->path().lexically_relative(root);
+        if (rel.empty() || *rel.begin() == "..") continue;
         std::string rel_out = (rel.parent_path() / (stem + ".glb")).generic_string();
         out.push_back({it->path().string(), prefix + rel_out});
       }
