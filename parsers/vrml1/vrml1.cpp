@@ -328,7 +328,8 @@ class Reader {
     }
     if (integer && neg) --q;
     auto r = std::from_chars(q, end_, v);
-    if (r.ec != std::errc() || !std::isfinite(v)) return false;
+    // Values are stored as 32-bit floats (as in VRML97): larger ones are not numbers here.
+    if (r.ec != std::errc() || !std::isfinite(v) || std::fabs(v) > std::numeric_limits<float>::max()) return false;
     p_ = r.ptr;
     return true;
   }
@@ -773,6 +774,10 @@ class Mapper {
   // node itself where they can, else stay unnamed.
   void name(Node* n, const V1Node* from) {
     if (from->def_name.empty() || named_.count(from)) return;
+    // VRML97 keywords cannot be DEF names (A.3); such a node stays unnamed.
+    for (const char* kw : {"DEF", "USE", "PROTO", "EXTERNPROTO", "ROUTE", "TO", "IS", "NULL", "TRUE", "FALSE", "eventIn",
+                           "eventOut", "field", "exposedField"})
+      if (from->def_name == kw) return;
     std::string base = from->def_name, nm = base;
     for (int i = 2; used_names_.count(nm); ++i) nm = base + "_" + std::to_string(i);
     used_names_.insert(nm);
