@@ -4,12 +4,12 @@
 # converted by `iface convert DIR -o OUTDIR` at -j 1 and at -j 2, from an empty OUTDIR each time.
 # Prints files/s and input MB/s, wall and CPU time, and the -j 2 speed-up measured in the same run.
 #
-# usage: bench/batch_bench.sh [FILES]
+# usage: bench/batch_bench.sh [FILES]   (IFACE_SHARED_DIR: the shared material, default ../shared)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${IFACE_BUILD:-$root/build}"
 files="${1:-1000}"
-corpus="$root/../shared/corpus"
+corpus="${IFACE_SHARED_DIR:-$root/../shared}/corpus"
 tmp="$build/bench-tmp/batch"
 rm -rf "$tmp"
 mkdir -p "$tmp/in"
@@ -28,9 +28,11 @@ done
 for ((i = 0; i < broken; i++)); do printf '#VRML V2.0 utf8\nGroup { children [ Box {\n' > "$tmp/in/broken$i.wrl"; done
 bytes=$(find -L "$tmp/in" -type f -printf '%s\n' | awk '{s += $1} END {print s}')
 
-# Children's CPU time so far (user + system, seconds): the second line of bash's `times`.
+# Children's CPU time so far (user + system, seconds): the second line of bash's `times`, run in
+# this shell (a command substitution would report its own subshell's children).
 child_cpu() {
-  times | tail -1 | python3 -c "
+  times > "$tmp/times"
+  tail -1 "$tmp/times" | python3 -c "
 import re, sys
 print(sum(int(m) * 60 + float(s) for m, s in re.findall(r'(\d+)m([\d.]+)s', sys.stdin.read())))"
 }
@@ -38,13 +40,13 @@ print(sum(int(m) * 60 + float(s) for m, s in re.findall(r'(\d+)m([\d.]+)s', sys.
 printf 'tree: %d files, %.1f MB of VRML (%d broken)\n' "$files" "$(echo "$bytes / 1000000" | bc -l)" "$broken"
 for j in 1 2; do
   rm -rf "$tmp/out$j"
-  c0=$(child_cpu)
+  child_cpu > "$tmp/c0"
   s=$(date +%s.%N)
   "$build/bin/iface" convert "$tmp/in" -o "$tmp/out$j" -j "$j" >/dev/null 2>&1 || true
   e=$(date +%s.%N)
-  c1=$(child_cpu)
+  child_cpu > "$tmp/c1"
   wall=$(echo "$e - $s" | bc -l)
-  cpu=$(echo "$c1 - $c0" | bc -l)
+  cpu=$(echo "$(cat "$tmp/c1") - $(cat "$tmp/c0")" | bc -l)
   ok=$(grep -c '"status": "ok"' "$tmp/out$j/report.jsonl" || true)
   printf -- '-j %d: %6.2f s wall, %6.2f s CPU; %6.1f files/s, %5.2f MB/s (%d converted)\n' "$j" "$wall" "$cpu" \
     "$(echo "$files / $wall" | bc -l)" "$(echo "$bytes / 1000000 / $wall" | bc -l)" "$ok"
