@@ -1,4 +1,5 @@
-// libFuzzer target over the VRML97 lexer and parser (and the writer on what parses cleanly):
+// libFuzzer target over the VRML97 lexer and parser, its lenient mode and the VRML 1.0 reader (and
+// the writer on what parses cleanly):
 // whatever the bytes, no crash, no hang, no unbounded memory; a clean parse must round-trip.
 //
 // Url resolution is fuzzed too, through an in-memory resolver: the input is split into files at
@@ -69,6 +70,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   opts.max_nodes = 100000;
   opts.max_nesting_depth = 200;
   opts.max_file_depth = 8;
+  {
+    // The lenient reader (and the VRML 1.0 reader, for text with its header): whatever it keeps
+    // must be written as strict VRML97. The strict re-read takes the written text alone (no
+    // resolver): the files it names were read leniently too.
+    iface::ParseOptions lo = opts;
+    lo.lenient = true;
+    lo.read_vrml1 = true;
+    iface::DiagnosticSink lsink;
+    auto lenient = iface::parseVrml(text, "fuzz/main.wrl", lo, lsink);
+    if (!lsink.hasErrors()) {
+      iface::ParseOptions so = opts;
+      so.resolver = nullptr;
+      so.load_inlines = false;
+      iface::DiagnosticSink strict;
+      iface::parseVrml(iface::writeVrml(*lenient), "fuzz/main.wrl", so, strict);
+      if (strict.hasErrors()) std::abort();  // a lenient read kept something invalid
+    }
+  }
   iface::DiagnosticSink sink;
   auto scene = iface::parseVrml(text, "fuzz/main.wrl", opts, sink);
   if (sink.hasErrors()) return 0;
