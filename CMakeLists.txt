@@ -25,6 +25,12 @@ include(IfaceDependencies)
 # Every project target includes from the repository root (parsers/, exporters/) and from src/.
 set(IFACE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 
+if(IFACE_FUZZ)
+  # Coverage instrumentation for every project library, so that the fuzz targets (fuzz/) steer by
+  # the readers' branches; libFuzzer's main is linked only into the fuzz executables.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(parsers)
 add_subdirectory(exporters)

@@ -126,7 +126,11 @@ void Builder::exportAnimation() {
     std::map<const Node*, std::vector<const AnimTrack*>> by_transform;
     for (const AnimTrack* t : list)
       if (t->target->type->name == "Transform") by_transform[t->target].push_back(t);
-    for (const auto& [xf, xt] : by_transform) {
+    for (const auto& by : by_transform) {
+      // Named copies, not a structured binding: the lambdas below capture them, which clang 14
+      // (the fuzzer's compiler) does not allow for bindings (C++20 P1091 came later there).
+      const Node* xf = by.first;
+      const std::vector<const AnimTrack*>& xt = by.second;
       auto rec = transforms.find(xf);
       if (rec == transforms.end()) continue;  // not exported (inside a Switch choice not shown, ...)
       std::set<float> keyset;
