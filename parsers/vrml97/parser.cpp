@@ -72,7 +72,10 @@ int editDistance(std::string_view a, std::string_view b) {
 std::string suggestion(std::string_view name, const std::vector<std::string_view>& candidates) {
   std::string_view best;
   int best_d = std::numeric_limits<int>::max();
+  const std::size_t allowed_edits = std::max<std::size_t>(1, name.size() / 3);
   for (std::string_view c : candidates) {
+    // Too far by length alone: skipped without the quadratic comparison (a 10 MB name).
+    if ((name.size() > c.size() ? name.size() - c.size() : c.size() - name.size()) > allowed_edits) continue;
     int d = editDistance(name, c);
     if (d < best_d) {
       best_d = d;
@@ -621,7 +624,8 @@ class Parser {
   bool countNode(const char* at) {
     if (++lc_.nodes > lc_.opts.max_nodes) {
       if (!lc_.node_limit_reported) {
-        error(at, "more than " + std::to_string(lc_.opts.max_nodes) + " nodes (the node count limit)");
+        error(at, "more than " + std::to_string(lc_.opts.max_nodes) +
+                      " nodes (the node count limit); raise it with --max-nodes");
         lc_.node_limit_reported = true;
       }
       p_ = end_;
@@ -634,7 +638,7 @@ class Parser {
                   int depth, bool* ok) {
     if (depth >= static_cast<int>(lc_.opts.max_nesting_depth)) {
       error(type_at, "nodes nested more than " + std::to_string(lc_.opts.max_nesting_depth) +
-                         " levels deep (the nesting limit)");
+                         " levels deep (the nesting limit; raise it with --max-depth)");
       *ok = false;
       p_ = end_;
       return nullptr;
@@ -1514,6 +1518,14 @@ class Parser {
   // ---------------------------------------------------------------- PROTO (clause 4.8)
 
   ProtoDecl* parseProto(ScopeCtx& ctx, const char* kw_at, int depth) {
+    // A PROTO inside a PROTO body is one more level of parser stack, like a nested node: the
+    // same limit applies (else 10,000 nested declarations overflow the stack).
+    if (depth >= static_cast<int>(lc_.opts.max_nesting_depth)) {
+      error(kw_at, "PROTO declarations nested more than " + std::to_string(lc_.opts.max_nesting_depth) +
+                       " levels deep (the nesting limit; raise it with --max-depth)");
+      p_ = end_;  // nothing after this point can be read in its scope
+      return nullptr;
+    }
     skipWs();
     const char* name_at = p_;
     std::string_view name = readId();

@@ -14,6 +14,8 @@ std::vector<OptionSpec> vrmlInputOptions() {
       {"--inline", "", false, false, "", "also read the local files that Inline nodes name"},
       {"--no-externproto", "", false, false, "", "do not read EXTERNPROTO files (check declarations only)"},
       {"--max-size", "", true, false, "BYTES", "cap on input size, also after gzip inflation (default 1 GiB)"},
+      {"--max-depth", "", true, false, "LEVELS", "cap on how deeply nodes and PROTOs nest (default 512)"},
+      {"--max-nodes", "", true, false, "NODES", "cap on the nodes one file may create (default 5000000)"},
   };
 }
 
@@ -28,6 +30,24 @@ bool parseOptionsFrom(const Args& args, ParseOptions& out) {
       return false;
     }
     out.max_input_bytes = static_cast<std::size_t>(*v);
+  }
+  if (args.has("--max-depth")) {
+    // Each level is parser stack (about a kilobyte): beyond 20,000 the stack itself would be
+    // the limit.
+    auto v = parseCount(args.get("--max-depth"));
+    if (!v || *v == 0 || *v > 20000) {
+      args.usageError("--max-depth needs a number of levels from 1 to 20000");
+      return false;
+    }
+    out.max_nesting_depth = static_cast<std::uint32_t>(*v);
+  }
+  if (args.has("--max-nodes")) {
+    auto v = parseCount(args.get("--max-nodes"));
+    if (!v || *v == 0) {
+      args.usageError("--max-nodes needs a positive number of nodes");
+      return false;
+    }
+    out.max_nodes = static_cast<std::size_t>(*v);
   }
   return true;
 }

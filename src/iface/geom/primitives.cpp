@@ -154,7 +154,7 @@ TriMesh elevationGrid(const Node& n, DiagnosticSink& sink, const MeshOptions& op
   if (xd < 2 || zd < 2) return {};
   if (height.size() < static_cast<std::size_t>(xd) * static_cast<std::size_t>(zd)) {
     sink.warning(n.loc, "ElevationGrid has " + std::to_string(height.size()) + " heights, fewer than xDimension * zDimension = " +
-                            std::to_string(xd * zd));
+                            std::to_string(static_cast<std::int64_t>(xd) * zd));  // in 64 bits: no overflow
     return {};
   }
   ScratchIfs s;

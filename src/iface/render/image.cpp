@@ -138,12 +138,26 @@ struct EasyFontVertex {
   unsigned char color[4];
 };
 
+// stb_easy_font has glyphs for printable ASCII only and indexes its tables with the byte: any
+// other byte would read outside them. Each other character (a UTF-8 sequence counts as one, its
+// continuation bytes are dropped) is drawn as '?'; line ends are kept.
+std::string fontText(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char ch : text) {
+    auto c = static_cast<unsigned char>(ch);
+    if ((c >= 32 && c <= 126) || c == '\n') out += ch;
+    else if (c < 0x80 || c >= 0xC0) out += '?';  // not a UTF-8 continuation byte
+  }
+  return out;
+}
+
 }  // namespace
 
 void drawText(Image& img, int x, int y, std::string_view text, Rgba color, int scale) {
   if (text.empty()) return;
   scale = std::max(1, scale);
-  std::string buf(text);  // stb_easy_font takes a mutable char*
+  std::string buf = fontText(text);  // stb_easy_font takes a mutable char*
   // About 270 bytes per character (stb_easy_font's estimate); leave room for twice that.
   std::vector<EasyFontVertex> verts(buf.size() * 40 + 64);
   int quads = stb_easy_font_print(0, 0, buf.data(), nullptr, verts.data(),
@@ -164,12 +178,12 @@ void drawText(Image& img, int x, int y, std::string_view text, Rgba color, int s
 }
 
 int textWidth(std::string_view text, int scale) {
-  std::string buf(text);
+  std::string buf = fontText(text);
   return stb_easy_font_width(buf.data()) * std::max(1, scale);
 }
 
 int textHeight(std::string_view text, int scale) {
-  std::string buf(text);
+  std::string buf = fontText(text);
   return stb_easy_font_height(buf.data()) * std::max(1, scale);
 }
 

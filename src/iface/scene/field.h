@@ -51,25 +51,31 @@ class FieldValue {
   Storage storage() const { return storageOf(type_); }
 
   std::vector<float>& floats() { return std::get<std::vector<float>>(data_); }
-  const std::vector<float>& floats() const { return std::get<std::vector<float>>(data_); }
   std::vector<double>& doubles() { return std::get<std::vector<double>>(data_); }
-  const std::vector<double>& doubles() const { return std::get<std::vector<double>>(data_); }
   std::vector<std::int32_t>& ints() { return std::get<std::vector<std::int32_t>>(data_); }
-  const std::vector<std::int32_t>& ints() const { return std::get<std::vector<std::int32_t>>(data_); }
   std::vector<std::string>& strings() { return std::get<std::vector<std::string>>(data_); }
-  const std::vector<std::string>& strings() const { return std::get<std::vector<std::string>>(data_); }
   std::vector<Node*>& nodes() { return std::get<std::vector<Node*>>(data_); }
-  const std::vector<Node*>& nodes() const { return std::get<std::vector<Node*>>(data_); }
+  // The readers give an empty list when the value holds another kind: a field read from a node
+  // that does not have it (an unresolved EXTERNPROTO instance standing where a Material or a
+  // Coordinate is expected, clause 4.9.3) reads as empty instead of throwing out of an exporter.
+  const std::vector<float>& floats() const { return read<std::vector<float>>(); }
+  const std::vector<double>& doubles() const { return read<std::vector<double>>(); }
+  const std::vector<std::int32_t>& ints() const { return read<std::vector<std::int32_t>>(); }
+  const std::vector<std::string>& strings() const { return read<std::vector<std::string>>(); }
+  const std::vector<Node*>& nodes() const { return read<std::vector<Node*>>(); }
 
   // Number of elements: MFVec3f with 6 floats has 2; SF types have 1 (SFImage: 1).
   std::size_t elementCount() const;
 
-  // Convenience readers for single values (precondition: matching type).
-  bool asBool() const { return ints().at(0) != 0; }
-  float asFloat() const { return floats().at(0); }
-  std::int32_t asInt() const { return ints().at(0); }
-  double asTime() const { return doubles().at(0); }
-  const std::string& asString() const { return strings().at(0); }
+  // Convenience readers for single values; an empty or mismatched value reads as 0 / "" / false.
+  bool asBool() const { return !ints().empty() && ints()[0] != 0; }
+  float asFloat() const { return floats().empty() ? 0.0f : floats()[0]; }
+  std::int32_t asInt() const { return ints().empty() ? 0 : ints()[0]; }
+  double asTime() const { return doubles().empty() ? 0.0 : doubles()[0]; }
+  const std::string& asString() const {
+    static const std::string kNone;
+    return strings().empty() ? kNone : strings()[0];
+  }
   Node* asNode() const { return nodes().empty() ? nullptr : nodes()[0]; }
 
   // Constructors for code that builds scenes.
@@ -85,6 +91,12 @@ class FieldValue {
   bool sameScalars(const FieldValue& other) const;
 
  private:
+  template <class V>
+  const V& read() const {
+    static const V kNone;
+    const V* v = std::get_if<V>(&data_);
+    return v ? *v : kNone;
+  }
   FieldType type_;
   std::variant<std::vector<float>, std::vector<double>, std::vector<std::int32_t>,
                std::vector<std::string>, std::vector<Node*>>
