@@ -1,5 +1,6 @@
 // Posing (paper section 3): the final expression is the sum of the stored differences, each
 // multiplied by its weight; the order of the terms makes no difference.
+#include <algorithm>
 #include <cmath>
 
 #include "iface/geom/mesh.h"
@@ -26,7 +27,10 @@ void FaceRig::pose(std::span<const float> weights, PosedRig& out) const {
   // Rigid terms accumulate per transform: translation, rotation vector and log of scale.
   out.scratch.assign(transforms_.size() * 9, 0.0);
   for (std::size_t e = 0; e < ne; ++e) {
-    const float w = weights[e];
+    // A weight is a number of times the modelled expression: beyond +-kMaxPoseWeight it has no
+    // meaning, and it could carry points past the float range (then NaN into every file written).
+    if (!std::isfinite(weights[e])) continue;
+    const float w = std::clamp(weights[e], -kMaxPoseWeight, kMaxPoseWeight);
     if (w == 0) continue;
     const Expression& ex = expressions_[e];
     for (const MeshDelta& md : ex.meshes) {
@@ -57,7 +61,9 @@ void FaceRig::pose(std::span<const float> weights, PosedRig& out) const {
     o.translation = base.translation + Vec3(static_cast<float>(acc[0]), static_cast<float>(acc[1]), static_cast<float>(acc[2]));
     // The summed rotation vector turns back into one rotation, applied before the canonical one.
     o.rotation = (Quat::fromRotationVector(acc[3], acc[4], acc[5]) * base.rotation).normalized();
-    for (int k = 0; k < 3; ++k) o.scale[k] = static_cast<float>(base.scale[k] * std::exp(acc[6 + k]));
+    // exp(+-80) stays well inside the float range (ratios beyond that are meaningless anyway).
+    for (int k = 0; k < 3; ++k)
+      o.scale[k] = static_cast<float>(base.scale[k] * std::exp(std::clamp(acc[6 + k], -80.0, 80.0)));
   }
   for (std::size_t m = 0; m < meshes_.size(); ++m)
     if (meshes_[m].is_normal)

@@ -1,5 +1,7 @@
 #include "iface/rig/rig.h"
 
+#include <cmath>
+
 #include <charconv>
 #include <optional>
 
@@ -45,6 +47,12 @@ bool weightsFromSettings(const FaceRig& rig, const std::vector<std::string>& set
     }
     if (!value) {
       if (error) *error += (error->empty() ? "" : "; ") + ("'" + s + "' needs NAME=NUMBER");
+      ok = false;
+      continue;
+    }
+    if (!(std::fabs(*value) <= kMaxPoseWeight)) {
+      if (error)
+        *error += (error->empty() ? "" : "; ") + ("'" + s + "': a weight must be a finite number within +-1e6");
       ok = false;
       continue;
     }

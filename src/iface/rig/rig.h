@@ -81,6 +81,10 @@ struct ExtractOptions {
   double tolerance = 1e-6;
 };
 
+// The largest weight magnitude pose() applies (larger ones are held there; non-finite ones are
+// ignored). Unit: weight (1 = the expression as modelled).
+inline constexpr float kMaxPoseWeight = 1e6f;
+
 class FaceRig {
  public:
   FaceRig();

@@ -1,6 +1,8 @@
 // The rig file (docs/rig-format.md): a small binary container of tagged sections.
 #include <nlohmann/json.hpp>
+#include <zlib.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "iface/base/file_io.h"
@@ -54,6 +56,21 @@ class In {
   std::string_view d_;
   std::size_t pos_ = 0;
 };
+
+// Cap on the points of one mesh, checked before anything is allocated for them (a META that says
+// 4e9 would otherwise ask for 48 GB). Unit: points (16 M, a hundred times a dense scanned head).
+constexpr std::uint64_t kMaxRigPoints = std::uint64_t{1} << 24;
+// Cap on the canonical face's text once inflated: a gzip bomb in SCNE stops here instead of taking
+// a gigabyte and a minute in every rig verb. Unit: bytes (256 MiB; a 10,000-vertex head is ~1 MB).
+constexpr std::size_t kMaxRigSceneBytes = std::size_t{256} << 20;
+
+// Largest magnitude of a stored offset or change: finite, with room for weighted sums in float.
+// Unit: model units (radians for angles).
+constexpr float kMaxRigValue = 1e15f;
+
+bool finiteVec(const Vec3& v) {
+  return std::fabs(v.x) <= kMaxRigValue && std::fabs(v.y) <= kMaxRigValue && std::fabs(v.z) <= kMaxRigValue;
+}
 
 void section(Out& o, const char tag[4], const std::string& payload) {
   o.raw(tag, 4);
@@ -109,10 +126,17 @@ std::string FaceRig::toBytes() const {
   Out o;
   o.raw(kMagic, 8);
   o.u32(kVersion);
-  o.u32(3);  // sections
+  o.u32(0);  // the section count, set once all are written
   section(o, "META", meta.dump());
   section(o, "SCNE", gzipCompress(canonical_text_));
   section(o, "DLTA", deltas.s);
+  // The integrity check: CRC-32 (zlib; ISO 3309) of every byte before this section. Always last.
+  std::uint32_t n_sections = 4;
+  std::memcpy(o.s.data() + 12, &n_sections, 4);
+  Out crc;
+  crc.u32(static_cast<std::uint32_t>(
+      crc32(0L, reinterpret_cast<const Bytef*>(o.s.data()), static_cast<uInt>(o.s.size()))));
+  section(o, "CRC ", crc.s);
   return o.s;
 }
 
@@ -144,10 +168,12 @@ class RigReader {
       return fail("version " + std::to_string(version) + " is not supported (this build reads version " +
                   std::to_string(kVersion) + ")");
     std::string_view meta, scene, deltas;
+    bool checked = false;
     for (std::uint32_t i = 0; i < count; ++i) {
       char tag[4];
       std::uint32_t flags;
       std::uint64_t size;
+      std::size_t section_at = bytes.size() - in.left();
       if (!in.raw(tag, 4) || !in.u32(flags) || !in.u64(size)) return fail("truncated section header");
       std::string_view payload;
       if (size > in.left() || !in.take(payload, static_cast<std::size_t>(size))) return fail("truncated section");
@@ -155,8 +181,23 @@ class RigReader {
       if (t == "META") meta = payload;
       else if (t == "SCNE") scene = payload;
       else if (t == "DLTA") deltas = payload;
+      else if (t == "CRC ") {
+        std::uint32_t want = 0;
+        // Its header is not covered by the CRC: its reserved flags must be 0 as written.
+        if (payload.size() != 4 || i + 1 != count || flags != 0)
+          return fail("the CRC section is damaged (not the last one, not 4 bytes, or flags set)");
+        std::memcpy(&want, payload.data(), 4);
+        auto got = static_cast<std::uint32_t>(
+            crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(section_at)));
+        if (got != want) return fail("the file is damaged (its CRC-32 does not match its contents)");
+        checked = true;
+      }
       // Unknown sections are skipped: later minor additions stay readable.
     }
+    if (!checked)
+      return fail("the integrity check (a CRC section) is missing: the file is damaged or was written by an older "
+                  "build (extract the rig again)");
+    if (in.left() != 0) return fail(std::to_string(in.left()) + " bytes after the last section (the file is damaged)");
     if (meta.empty() || scene.empty() || deltas.empty()) return fail("a META, SCNE or DLTA section is missing");
     nlohmann::json j = nlohmann::json::parse(meta, nullptr, false);
     if (j.is_discarded() || !j.is_object()) return fail("META is not valid JSON");
@@ -168,7 +209,13 @@ class RigReader {
         rm.key = m.at("key").get<std::string>();
         rm.is_normal = m.at("normal").get<bool>();
         rm.diagonal = m.at("diagonal").get<float>();
-        rm.points.resize(m.at("points").get<std::size_t>());
+        // A count, checked before the allocation: not negative, not a fraction, within the cap.
+        const auto& points = m.at("points");
+        if (!points.is_number_unsigned() || points.get<std::uint64_t>() > kMaxRigPoints)
+          return fail("mesh '" + rm.key + "': 'points' must be a whole number from 0 to " +
+                      std::to_string(kMaxRigPoints) + " (the points per mesh limit), not " + points.dump());
+        if (!std::isfinite(rm.diagonal)) return fail("mesh '" + rm.key + "': 'diagonal' is not a finite number");
+        rm.points.resize(points.get<std::size_t>());
         rig.meshes_.push_back(std::move(rm));
       }
       for (const auto& t : j.at("transforms")) {
@@ -189,7 +236,7 @@ class RigReader {
     } catch (const nlohmann::json::exception& e) {
       return fail(std::string("META is incomplete: ") + e.what());
     }
-    Result<std::string> text = gunzip(scene);
+    Result<std::string> text = gunzip(scene, kMaxRigSceneBytes);
     if (!text.ok()) return fail("SCNE: " + text.error());
     rig.canonical_text_ = std::move(*text);
     DiagnosticSink scene_sink;
@@ -207,6 +254,9 @@ class RigReader {
     for (RigMesh& m : rig.meshes_) {
       auto it = keys.by_key.find(m.key);
       if (it == keys.by_key.end()) return fail("mesh '" + m.key + "' is not in the canonical face");
+      const char* want = m.is_normal ? "Normal" : "Coordinate";
+      if (!it->second->type->builtin || it->second->type->name != want)
+        return fail("mesh '" + m.key + "' names a " + it->second->type->name + " node, not a " + want);
       const auto& f = it->second->value(m.is_normal ? "vector" : "point").floats();
       if (f.size() != m.points.size() * 3)
         return fail("mesh '" + m.key + "' has " + std::to_string(f.size() / 3) + " points, the META says " +
@@ -215,7 +265,7 @@ class RigReader {
     }
     for (RigTransform& t : rig.transforms_) {
       auto it = keys.by_key.find(t.key);
-      if (it == keys.by_key.end() || it->second->type->name != "Transform")
+      if (it == keys.by_key.end() || !it->second->type->builtin || it->second->type->name != "Transform")
         return fail("transform '" + t.key + "' is not in the canonical face");
       const Node* n = it->second;
       auto v3 = [&](const char* f) {
@@ -231,6 +281,14 @@ class RigReader {
       t.center = v3("center");
       t.rotation = q4("rotation");
       t.scale_orientation = q4("scaleOrientation");
+    }
+    for (const RigField& f : rig.fields_) {
+      auto it = keys.by_key.find(f.node_key);
+      int i = it == keys.by_key.end() ? -1 : it->second->findField(f.field);
+      if (i < 0 || it->second->decl(static_cast<std::uint32_t>(i)).type != f.type ||
+          it->second->value(f.field).floats().size() != f.base.size())
+        return fail("field '" + f.field + "' of '" + f.node_key + "' is not a " + std::string(fieldTypeName(f.type)) +
+                    " of " + std::to_string(f.base.size()) + " numbers in the canonical face");
     }
     return true;
   }
@@ -253,8 +311,10 @@ class RigReader {
         md.indices.resize(n);
         md.offsets.resize(n);
         if (!in.raw(md.indices.data(), std::size_t{n} * 4)) return fail("DLTA truncated");
-        for (Vec3& v : md.offsets)
+        for (Vec3& v : md.offsets) {
           if (!in.vec3(v)) return fail("DLTA truncated");
+          if (!finiteVec(v)) return fail("expression '" + ex.name + "': a point offset is not a finite number within +-1e15");
+        }
         std::size_t points = rig.meshes_[md.mesh].points.size();
         for (std::uint32_t i = 0; i < n; ++i)
           if (md.indices[i] >= points || (i > 0 && md.indices[i] <= md.indices[i - 1]))
@@ -269,6 +329,9 @@ class RigReader {
             !in.vec3(r.scale_ratio))
           return fail("DLTA truncated");
         if (r.transform >= rig.transforms_.size()) return fail("DLTA: transform index out of range");
+        if (!finiteVec(r.translation) || !finiteVec(r.axis) || !(std::fabs(r.angle) <= kMaxRigValue) ||
+            !finiteVec(r.scale_ratio) || !(r.scale_ratio.x > 0 && r.scale_ratio.y > 0 && r.scale_ratio.z > 0))
+          return fail("expression '" + ex.name + "': a rigid change is not finite (or a scale ratio is not above 0)");
         ex.rigid.push_back(r);
       }
       std::uint32_t nf = 0;
@@ -280,6 +343,8 @@ class RigReader {
         if (f.field >= rig.fields_.size() || n != rig.fields_[f.field].base.size()) return fail("DLTA: bad field delta");
         f.delta.resize(n);
         if (!in.raw(f.delta.data(), std::size_t{n} * 4)) return fail("DLTA truncated");
+        for (float x : f.delta)
+          if (!(std::fabs(x) <= kMaxRigValue)) return fail("expression '" + ex.name + "': a field change is not finite");
         ex.fields.push_back(std::move(f));
       }
       rig.expressions_.push_back(std::move(ex));
@@ -298,7 +363,8 @@ std::unique_ptr<FaceRig> FaceRig::fromBytes(std::string_view bytes, const std::s
 }
 
 std::unique_ptr<FaceRig> FaceRig::load(const std::string& path, DiagnosticSink& sink) {
-  Result<std::string> data = readFile(path);
+  // Cap on the rig file itself. Unit: bytes (1 GiB, the input size cap of every reader).
+  Result<std::string> data = readFile(path, kDefaultMaxInputBytes);
   if (!data.ok()) {
     sink.error({internFileName(path), 0, 0}, "cannot read rig: " + data.error());
     return nullptr;
