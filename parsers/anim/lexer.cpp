@@ -24,6 +24,12 @@ bool isBlank(char c) {
 }
 }  // namespace
 
+std::string clipped(std::string_view text) {
+  constexpr std::size_t kShown = 40;  // bytes of a long token that a message quotes
+  if (text.size() <= kShown) return std::string(text);
+  return std::string(text.substr(0, kShown)) + "...";
+}
+
 std::string describe(const Token& t) {
   switch (t.kind) {
     case Tok::kEnd:
@@ -31,9 +37,9 @@ std::string describe(const Token& t) {
     case Tok::kNewline:
       return "end of line";
     case Tok::kString:
-      return "\"" + std::string(t.text) + "\"";
+      return "\"" + clipped(t.text) + "\"";
     default:
-      return "'" + std::string(t.text) + "'";
+      return "'" + clipped(t.text) + "'";
   }
 }
 
@@ -133,14 +139,14 @@ Token Lexer::scan() {
       }
       t.text = text_.substr(start, pos_ - start);
       if (malformed) {
-        report(t.loc, "malformed number '" + std::string(t.text) + "'");
+        report(t.loc, "malformed number '" + clipped(t.text) + "'");
         t.kind = Tok::kBad;
         return t;
       }
       std::string_view digits = t.text.substr(c == '+' ? 1 : 0);
       auto res = std::from_chars(digits.data(), digits.data() + digits.size(), t.number);
       if (res.ec == std::errc::result_out_of_range || !std::isfinite(t.number)) {
-        report(t.loc, "number '" + std::string(t.text) + "' is out of range");
+        report(t.loc, "number '" + clipped(t.text) + "' is out of range");
         t.kind = Tok::kBad;
         return t;
       }
@@ -152,6 +158,12 @@ Token Lexer::scan() {
       while (pos_ < text_.size() && isNameRest(text_[pos_])) bump();
       t.kind = Tok::kName;
       t.text = text_.substr(start, pos_ - start);
+      if (t.text.size() > kMaxNameBytes) {
+        // Every message would echo it and every "did you mean" would compare it.
+        report(t.loc, "a name of " + std::to_string(t.text.size()) + " bytes ('" + clipped(t.text) +
+                          "') is longer than the name length limit (" + std::to_string(kMaxNameBytes) + " bytes)");
+        t.kind = Tok::kBad;
+      }
       return t;
     }
     if (c == '"') {

@@ -9,6 +9,7 @@
 // UTF-8 code points from 1 (a tab is one column).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -44,6 +45,11 @@ struct Token {
 };
 
 // How a token reads in "found ..." messages: 'text', "end of file", "end of line".
+// Cap on the length of a name (action, expression, group). Unit: bytes.
+inline constexpr std::size_t kMaxNameBytes = 256;
+// At most the first 40 bytes of a token, with "..." when it was longer: what messages quote.
+std::string clipped(std::string_view text);
+
 std::string describe(const Token& t);
 
 class Lexer {

@@ -23,6 +23,8 @@ struct Context {
   ScriptDesc& out;
   std::unordered_map<std::string, FileId> group_file;  // group name -> file that declared it first
   std::vector<std::string> stack;                      // the files being read, outermost first
+  std::size_t includes = 0;                            // includes read so far (all files)
+  bool command_limit_reported = false;
 };
 
 class ScriptParser {
@@ -154,6 +156,9 @@ class ScriptParser {
     SourceLoc loc;
     if (!expectNumber(end, loc, "the scene's length in seconds after 'end'")) return false;
     if (end < 0) return error(loc, "the scene's end must not be negative, found " + formatDouble(end));
+    if (!(end <= kMaxSceneSeconds))
+      return error(loc, "the scene's end " + formatDouble(end) + " s is past the scene length limit (" +
+                            formatDouble(kMaxSceneSeconds) + " s, a day)");
     if (top_level_) {
       ctx_.out.end = end;
       ctx_.out.end_loc = loc;
@@ -182,6 +187,9 @@ class ScriptParser {
       if (!expectNumber(v, loc, "a time after 'at' (seconds, +seconds" + std::string(live_ ? " or 'now')" : ")")))
         return false;
       if (v < 0) return error(loc, "a command's time must not be negative, found " + formatDouble(v));
+      if (!(v <= kMaxSceneSeconds))
+        return error(loc, "a command's time " + formatDouble(v) + " s is past the scene length limit (" +
+                              formatDouble(kMaxSceneSeconds) + " s, a day)");
       if (relative && live_) {
         base = TimeBase::kNow;  // live: +T counts from now
         time = v;
@@ -200,6 +208,10 @@ class ScriptParser {
   }
 
   bool command(const Token& word, TimeBase base, double time) {
+    // Relative times and include offsets add up: the sum is held to the same limit.
+    if (!(time <= kMaxSceneSeconds))
+      return error(word.loc, "this command's time " + formatDouble(time) + " s is past the scene length limit (" +
+                                 formatDouble(kMaxSceneSeconds) + " s, a day)");
     CommandDesc c;
     c.base = base;
     c.time = time;
@@ -258,6 +270,12 @@ class ScriptParser {
       if (c.groups.empty())
         return error(lex_.peek().loc, "expected group names after 'order', found " + text::describe(lex_.peek()));
     }
+    if (ctx_.out.commands.size() >= kMaxScriptCommands) {
+      if (ctx_.command_limit_reported) return false;
+      ctx_.command_limit_reported = true;
+      return error(c.loc, "more than " + std::to_string(kMaxScriptCommands) +
+                              " commands in one script, includes expanded (the command count limit)");
+    }
     ctx_.out.commands.push_back(std::move(c));
     return true;
   }
@@ -269,6 +287,9 @@ class ScriptParser {
     if (!ctx_.reader) return error(path->loc, "'include' is not available here (no file reader)");
     if (ctx_.stack.size() >= static_cast<std::size_t>(kMaxIncludeDepth))
       return error(path->loc, "includes nest deeper than " + std::to_string(kMaxIncludeDepth) + " files");
+    if (++ctx_.includes > kMaxIncludes)
+      return error(path->loc, "more than " + std::to_string(kMaxIncludes) +
+                                  " includes in one script, all files together (the include count limit)");
     Result<IncludedFile> file = ctx_.reader(p, file_name_);
     if (!file) return error(path->loc, "cannot include '" + p + "': " + file.error());
     for (const std::string& open : ctx_.stack)
@@ -297,7 +318,7 @@ class ScriptParser {
 ScriptDesc parseScript(std::string_view src, const std::string& file_name, DiagnosticSink& sink,
                        const IncludeReader& reader) {
   ScriptDesc out;
-  Context ctx{sink, reader, out, {}, {file_name}};
+  Context ctx{sink, reader, out, {}, {file_name}, 0, false};
   ScriptParser(ctx, src, file_name, /*live=*/false, 1, TimeBase::kStart, 0.0, /*top_level=*/true).run();
   return out;
 }
@@ -305,7 +326,7 @@ ScriptDesc parseScript(std::string_view src, const std::string& file_name, Diagn
 ScriptDesc parseLiveCommand(std::string_view line, const std::string& source_name, std::uint32_t line_number,
                             DiagnosticSink& sink, const IncludeReader& reader) {
   ScriptDesc out;
-  Context ctx{sink, reader, out, {}, {}};
+  Context ctx{sink, reader, out, {}, {}, 0, false};
   ScriptParser(ctx, line, source_name, /*live=*/true, line_number, TimeBase::kStart, 0.0, /*top_level=*/true).run();
   return out;
 }

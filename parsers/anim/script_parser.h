@@ -19,6 +19,7 @@
 // without `at` happens now. docs/animation.md has the details.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -40,6 +41,15 @@ using IncludeReader = std::function<Result<IncludedFile>(const std::string& path
 
 // Maximum nesting of includes. Unit: files.
 inline constexpr int kMaxIncludeDepth = 16;
+// Maximum number of includes read for one script, all files together: 8 files including each
+// other ten times would otherwise read 10^7 files. Unit: includes.
+inline constexpr std::size_t kMaxIncludes = 10000;
+// Maximum number of commands of one script, includes expanded. Unit: commands.
+inline constexpr std::size_t kMaxScriptCommands = 1000000;
+// Latest time a script or live command may name (`at`, `end`, also after +T and include offsets):
+// a scene is played frame by frame, so a time of 1e7 s would ask for hundreds of millions of
+// frames. Unit: seconds (86400, a day: the limit of --duration too).
+inline constexpr double kMaxSceneSeconds = 86400.0;
 
 // Parses a script. Includes are expanded in place (their commands shifted by the include's time;
 // their group declarations merged: a group declared again in another file keeps its first

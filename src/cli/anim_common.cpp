@@ -1,9 +1,12 @@
 #include "cli/anim_common.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "cli/common.h"
+#include "iface/anim/timeline.h"
+#include "iface/base/text.h"
 
 namespace iface::cli {
 
@@ -77,7 +80,20 @@ bool loadAnimationInputs(const Args& args, bool need_script, AnimationInputs& ou
   files.script_file = args.get("--script");
   out.animation = anim::loadAnimation(out.rig->expressionNames(), files, sink);
   printDiagnostics(sink);
-  return out.animation.has_value();
+  if (!out.animation) return false;
+  if (out.animation->script) {
+    double duration = out.duration ? *out.duration : anim::naturalDuration(*out.animation->script, *out.animation->library);
+    std::size_t frames = anim::frameCount(out.fps, duration);
+    if (frames > anim::kMaxTimelineFrames) {
+      std::fprintf(stderr,
+                   "%s: error: the scene would be %s frames at %s fps, more than %zu (the timeline frame limit); "
+                   "lower --fps or --duration\n",
+                   files.script_file.c_str(), frames == SIZE_MAX ? "too many" : std::to_string(frames).c_str(),
+                   formatDouble(out.fps).c_str(), anim::kMaxTimelineFrames);
+      return false;
+    }
+  }
+  return true;
 }
 
 anim::WeightTimeline timelineFor(const AnimationInputs& in) {

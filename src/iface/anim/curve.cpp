@@ -209,6 +209,14 @@ double Curve::impulseCenter(std::int64_t slot, double interval_s, double jitter_
 }
 
 double Curve::evaluate(double t, std::uint64_t seed) const {
+  // Parameters are finite, but products of huge ones are not (sin of a phase past 1e308 is NaN,
+  // amplitude + offset can overflow): a curve's value is held within +-kMaxCurveValue, NaN is 0.
+  double v = evaluateRaw(t, seed);
+  if (std::isnan(v)) return 0.0;
+  return std::clamp(v, -kMaxCurveValue, kMaxCurveValue);
+}
+
+double Curve::evaluateRaw(double t, std::uint64_t seed) const {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;  // Unit: radians per period.
   switch (kind_) {
     case CurveKind::kConstant:
@@ -234,7 +242,9 @@ double Curve::evaluate(double t, std::uint64_t seed) const {
       return p_[3] + p_[0] * std::cos(kTwoPi * (p_[1] * t + p_[2]));
     case CurveKind::kImpulse: {
       double interval = p_[0], width = p_[2];
-      auto slot = static_cast<std::int64_t>(std::floor(t / interval));
+      double slots = std::floor(t / interval);
+      if (!(std::fabs(slots) < 9e18)) return 0.0;  // past the int64 slot numbers: no pulse there
+      auto slot = static_cast<std::int64_t>(slots);
       double d = t - impulseCenter(slot, interval, p_[1], seed);
       if (!(std::fabs(d) < width * 0.5)) return 0.0;
       // A raised-cosine (Hann) bump: 1 at the centre, 1/2 a quarter width away, 0 at the edges.

@@ -54,6 +54,10 @@ struct CurveKey {
   double m = 0.0;
 };
 
+// The largest magnitude a curve's value takes (larger values and overflows are held there; NaN
+// is 0), so that a weight stays finite through the sums and products after it. Unit: weight.
+inline constexpr double kMaxCurveValue = 1e6;
+
 // A compiled curve: immutable, cheap to evaluate, never allocates after construction.
 class Curve {
  public:
@@ -90,6 +94,7 @@ class Curve {
   static double impulseCenter(std::int64_t slot, double interval_s, double jitter_s, std::uint64_t seed);
 
  private:
+  double evaluateRaw(double t, std::uint64_t seed) const;
   CurveKind kind_ = CurveKind::kConstant;
   double p_[4] = {0.0, 0.0, 0.0, 0.0};  // kind-specific scalars, in the action-language order
   std::vector<CurveKey> keys_;

@@ -53,6 +53,10 @@ namespace {
 
 enum class State : std::uint8_t { kPending, kVisiting, kDone, kFailed };
 
+// Cap on how deeply sums may refer forward to sums of the same set (each level is a frame of the
+// depth-first resolution below): a 30,000-long chain would overflow the stack. Unit: levels.
+constexpr std::size_t kMaxDefinitionDepth = 1000;
+
 }  // namespace
 
 bool ExpressionTable::add(const ExpressionSetDesc& set, DiagnosticSink& sink) {
@@ -92,7 +96,7 @@ bool ExpressionTable::add(const ExpressionSetDesc& set, DiagnosticSink& sink) {
   known_names.insert(known_names.end(), named_.begin(), named_.end());
   for (const auto& e : exprs) known_names.push_back(e.name);
 
-  auto resolve = [&](auto& self, std::size_t i) -> bool {
+  auto resolve = [&](auto& self, std::size_t i, std::size_t depth) -> bool {
     if (state[i] == State::kDone) return true;
     if (state[i] == State::kFailed) return false;
     const NamedExpressionDesc& e = exprs[i];
@@ -151,18 +155,33 @@ bool ExpressionTable::add(const ExpressionSetDesc& set, DiagnosticSink& sink) {
           ok = false;
           continue;
         }
-        if (!self(self, j)) {
+        if (depth >= kMaxDefinitionDepth) {
+          sink.error(term.loc, "expression '" + e.name + "' is at the end of a chain of more than " +
+                                   std::to_string(kMaxDefinitionDepth) +
+                                   " definitions that refer forward (the definition depth limit); define the "
+                                   "names before they are used");
+          ok = false;
+          continue;
+        }
+        if (!self(self, j, depth + 1)) {
           ok = false;  // already reported where it went wrong
           continue;
         }
         for (std::size_t k = 0; k < n; ++k) w[k] += term.coefficient * values[j][k];
       }
     }
+    // Finite terms can still sum past the range of the float weights the runtime uses.
+    for (std::size_t k = 0; ok && k < n; ++k)
+      if (!(std::fabs(w[k]) <= 3.4e38)) {
+        sink.error(e.loc, "expression '" + e.name + "': the weight of '" + ble_[k] +
+                              "' is too large for a weight (more than 3.4e38, the float range)");
+        ok = false;
+      }
     state[i] = ok ? State::kDone : State::kFailed;
     if (ok) values[i] = std::move(w);
     return ok;
   };
-  for (std::size_t i = 0; i < exprs.size(); ++i) resolve(resolve, i);
+  for (std::size_t i = 0; i < exprs.size(); ++i) resolve(resolve, i, 0);
 
   for (std::size_t i = 0; i < exprs.size(); ++i) {
     if (state[i] != State::kDone) continue;

@@ -198,6 +198,10 @@ void Runtime::advanceTo(double t) {
                                         compositor_.layerCoverage(inst.group));
   }
   compositor_.compose(t, scene_);
+  // Non-finite numbers never leave the animator: a weight that overflowed (huge curve values
+  // times huge coefficients) is held at the float range, and NaN becomes 0.
+  for (float& w : scene_)
+    if (!std::isfinite(w)) w = std::isnan(w) ? 0.0f : std::copysign(kMaxWeight, w);
 }
 
 double Runtime::actionLevel(std::uint32_t action) const {

@@ -37,6 +37,10 @@
 
 namespace iface::anim {
 
+// The largest weight the runtime outputs (an overflowed weight is held there). Unit: weight.
+inline constexpr float kMaxWeight = 3.0e38f;
+
+
 struct RuntimeOptions {
   // The seed of the random curves. When set, a script's `seed` is ignored; when not, load() takes
   // the script's seed (and 0 is used until then).

@@ -25,14 +25,18 @@ template <class Range>
 std::string suggestFrom(std::string_view name, const Range& candidates) {
   std::string_view best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  std::size_t allowed = std::max<std::size_t>(1, name.size() / 3);
   for (std::string_view c : candidates) {
+    // The distance is at least the difference in length: a candidate too far by that alone is
+    // skipped without the quadratic comparison (a 10 MB misspelt name costs nothing).
+    std::size_t gap = name.size() > c.size() ? name.size() - c.size() : c.size() - name.size();
+    if (gap > allowed) continue;
     std::size_t d = editDistance(name, c);
     if (d < best_d) {
       best_d = d;
       best = c;
     }
   }
-  std::size_t allowed = std::max<std::size_t>(1, name.size() / 3);
   if (name.size() < 3 || best.empty() || best_d > allowed || best_d == 0) return "";
   return " (did you mean '" + std::string(best) + "'?)";
 }

@@ -1,6 +1,7 @@
 #include "iface/anim/timeline.h"
 
 #include <cmath>
+#include <cstdint>
 
 #include "iface/anim/runtime.h"
 #include "iface/base/text.h"
@@ -12,7 +13,10 @@ namespace iface::anim {
 constexpr double kFrameSlack = 1e-9;
 
 std::size_t frameCount(double fps, double duration) {
-  return static_cast<std::size_t>(std::floor(duration * fps + kFrameSlack)) + 1;
+  double frames = std::floor(duration * fps + kFrameSlack);
+  // Past what a size_t holds (or not a number): saturated, so that callers' caps see it.
+  if (!(frames >= 0 && frames < 1.8e19)) return frames >= 0 ? SIZE_MAX : 1;
+  return static_cast<std::size_t>(frames) + 1;
 }
 
 WeightTimeline renderTimeline(std::shared_ptr<const ActionLibrary> library, const Script& script, double fps,

@@ -31,6 +31,10 @@ struct WeightTimeline {
 // last frame), so floor(duration * fps + 1e-9) + 1.
 std::size_t frameCount(double fps, double duration);
 
+// Cap on the frames of one timeline (frames x expressions floats are held in memory): a day at
+// 30 fps is 2,592,000. Unit: frames.
+inline constexpr std::size_t kMaxTimelineFrames = 10'000'000;
+
 // Plays `script` on a fresh Runtime and samples its weights at frame i / fps for every frame.
 // `seed` overrides the script's seed (none: the script's, or 0). Preconditions: library not null,
 // script compiled against it, fps > 0 and finite, duration >= 0 and finite (see naturalDuration).
