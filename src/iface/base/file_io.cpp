@@ -1,5 +1,8 @@
 #include "iface/base/file_io.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -7,9 +10,41 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <system_error>
+#include <utility>
 
 namespace iface {
+
+namespace {
+
+// The files this process has read (device and inode): writeFile refuses to replace one of them,
+// so that `-o` naming an input never destroys that input.
+struct ReadFiles {
+  std::mutex mutex;
+  std::set<std::pair<dev_t, ino_t>> ids;
+};
+ReadFiles& readFiles() {
+  static ReadFiles r;
+  return r;
+}
+
+void noteRead(std::FILE* f) {
+  struct stat st {};
+  if (fstat(fileno(f), &st) != 0) return;
+  ReadFiles& r = readFiles();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.ids.emplace(st.st_dev, st.st_ino);
+}
+
+bool wasRead(const struct stat& st) {
+  ReadFiles& r = readFiles();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  return r.ids.count({st.st_dev, st.st_ino}) != 0;
+}
+
+}  // namespace
 
 bool isGzip(std::string_view bytes) {
   return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
@@ -83,6 +118,7 @@ Result<std::string> readFile(const std::string& path, std::size_t max_bytes) {
   if (std::filesystem::is_directory(path, ec)) return Result<std::string>::failure("is a directory");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return Result<std::string>::failure(std::strerror(errno));
+  noteRead(f);
   std::string data;
   std::size_t expected = 0;
   if (std::fseek(f, 0, SEEK_END) == 0) {
@@ -126,20 +162,58 @@ Result<std::string> readMaybeGzipFile(const std::string& path, std::size_t max_b
 }
 
 std::string writeFile(const std::string& path, std::string_view data) {
-  std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return std::string("cannot write ") + path + ": " + std::strerror(errno);
-  bool ok = std::fwrite(data.data(), 1, data.size(), f) == data.size();
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    return "cannot write " + path + ": " + std::strerror(errno);
+  auto failed = [&](const std::string& why) { return "cannot write " + path + ": " + why; };
+  struct stat st {};
+  bool exists = ::stat(path.c_str(), &st) == 0;
+  if (exists && !S_ISREG(st.st_mode))
+    return failed("it exists and is not a regular file (a device, FIFO or directory is never replaced)");
+  if (exists && wasRead(st)) return failed("it is also an input of this command (write the output to another file)");
+  // The temporary file: a fresh name in the same directory (so that rename() is atomic), created
+  // exclusively (mkstemp uses O_CREAT | O_EXCL): a file or symbolic link planted there is never
+  // followed or overwritten.
+  std::filesystem::path p(path);
+  std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  std::string tmp = (dir / ("." + p.filename().string() + ".tmp-XXXXXX")).string();
+  int fd = mkstemp(tmp.data());
+  if (fd < 0) return failed(std::strerror(errno));
+  // mkstemp makes the file 0600; give it the mode a new file gets (0666 less the umask), or the
+  // mode of the file it replaces.
+  mode_t mode = 0;
+  if (exists) {
+    mode = st.st_mode & 07777;
+  } else {
+    mode_t mask = umask(0);
+    umask(mask);
+    mode = 0666 & ~mask;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return "cannot write " + path + ": " + ec.message();
+  bool ok = fchmod(fd, mode) == 0;
+  int err = ok ? 0 : errno;
+  for (std::size_t done = 0; ok && done < data.size();) {
+    ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ok = false;
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // On the disk before the rename: a crash never leaves a short file under the final name.
+  if (ok && fsync(fd) != 0) {
+    ok = false;
+    err = errno;
+  }
+  if (::close(fd) != 0 && ok) {
+    ok = false;
+    err = errno;
+  }
+  if (ok && ::rename(tmp.c_str(), path.c_str()) != 0) {
+    ok = false;
+    err = errno;
+  }
+  if (!ok) {
+    ::unlink(tmp.c_str());
+    return failed(std::strerror(err));
   }
   return "";
 }
