@@ -1,10 +1,15 @@
 #include "parsers/tri/tri.h"
 
+#include <cmath>
 #include <cstring>
 
 namespace iface {
 
 namespace {
+
+// Largest coordinate accepted (heads are measured in millimetres or metres; this leaves room for
+// any real model while sums of a few of them stay finite in float). Unit: model units.
+constexpr float kMaxCoordinate = 1e15f;
 
 class Reader {
  public:
@@ -37,6 +42,11 @@ class Reader {
     for (std::size_t i = 0; i < n; ++i) {
       float f[3];
       std::memcpy(f, d_.data() + pos_, 12);
+      // Coordinates must be finite and within kMaxCoordinate: NaN, infinities and values whose
+      // sums overflow would otherwise travel into every file written.
+      for (float x : f)
+        if (!(std::fabs(x) <= kMaxCoordinate))
+          return fail(std::string(what) + ": item " + std::to_string(i) + " is not a finite number within +-1e15");
       pos_ += 12;
       out[i] = Vec3(f[0], f[1], f[2]);
     }
@@ -125,8 +135,11 @@ std::unique_ptr<TriHead> parseTri(std::string_view bytes, const std::string& nam
     std::vector<Vec3> unused;
     if (static_cast<std::size_t>(X) > r.left() / 8) return r.fail("the file ends inside the texture coordinates"), nullptr;
     head->uvs.resize(static_cast<std::size_t>(X));
-    for (auto& uv : head->uvs)
+    for (auto& uv : head->uvs) {
       if (!r.get(uv[0], "the texture coordinates") || !r.get(uv[1], "the texture coordinates")) return nullptr;
+      if (!std::isfinite(uv[0]) || !std::isfinite(uv[1]))
+        return r.fail("a texture coordinate is not a finite number"), nullptr;
+    }
     if (!r.ints(head->triangle_uvs, static_cast<std::size_t>(T), "the triangle texture indices") ||
         !r.ints(head->quad_uvs, static_cast<std::size_t>(Q), "the quad texture indices"))
       return nullptr;
@@ -142,6 +155,9 @@ std::unique_ptr<TriHead> parseTri(std::string_view bytes, const std::string& nam
     TriMorph morph;
     float scale = 0;
     if (!r.text(morph.name, "a morph name") || !r.get(scale, "a morph scale")) return nullptr;
+    // An int16 delta times the scale must stay a coordinate: |scale| * 32768 <= kMaxCoordinate.
+    if (!(std::fabs(scale) <= kMaxCoordinate / 32768.0f))
+      return r.fail("the scale of morph '" + morph.name + "' is not a finite number within +-3e10"), nullptr;
     if (r.left() / 6 < static_cast<std::size_t>(V)) return r.fail("the file ends inside morph '" + morph.name + "'"), nullptr;
     for (std::int32_t v = 0; v < V; ++v) {
       std::int16_t d[3];

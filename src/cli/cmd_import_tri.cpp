@@ -1,7 +1,12 @@
 // iface import-tri FILE.tri -o DIR: a FaceGen head as a canonical VRML97 face plus one expression
 // face per morph (difference and stat morphs), ready for `iface extract --dir DIR`.
+#include <stdlib.h>  // mkdtemp
+
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <set>
@@ -17,6 +22,38 @@ namespace iface::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Cap on what one import may write, as a multiple of the TRI's size: every morph becomes a whole
+// face file, so a small TRI of many empty stat morphs could ask for gigabytes. A FaceGen head
+// writes about 35 times its size. Unit: output bytes per input byte (at least kMinOutputBytes).
+constexpr std::uint64_t kMaxOutputRatio = 200;
+constexpr std::uint64_t kMinOutputBytes = std::uint64_t{1} << 20;  // bytes (1 MiB): small files are never refused
+
+// Moves the finished files from the temporary folder into DIR: DIR itself when it is new (one
+// rename), else file by file with order.txt last, so that DIR never holds a half-written import.
+bool publish(const fs::path& tmp, const fs::path& dir, const std::vector<std::string>& files) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) {
+    fs::rename(tmp, dir, ec);
+    if (!ec) return true;
+  }
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    std::fprintf(stderr, "iface import-tri: error: %s exists and is not a directory\n", dir.string().c_str());
+    return false;
+  }
+  fs::create_directories(dir, ec);
+  fs::remove(dir / "order.txt", ec);  // the old list goes first: no stale list over new files
+  for (const std::string& f : files) {
+    fs::rename(tmp / f, dir / f, ec);
+    if (ec) {
+      std::fprintf(stderr, "iface import-tri: error: cannot move %s into %s: %s\n", f.c_str(), dir.string().c_str(),
+                   ec.message().c_str());
+      return false;
+    }
+  }
+  fs::remove_all(tmp, ec);
+  return true;
+}
 
 // A file and expression name from a morph name: runs of other characters become one '_'
 // ("Expression: Anger" -> Expression_Anger), so names work in action files.
@@ -112,7 +149,9 @@ int runImportTri(int argc, char** argv) {
              {"--texture", "", true, false, "IMAGE", "the texture url (default: FILE.jpg/.png beside the TRI file, when "
                                                      "present)"},
              {"--head-rotations", "", true, false, "DEGREES", "also write head_rot_x, head_rot_y and head_rot_z: the "
-                                                              "head turned by DEGREES about the neck (rigid expressions)"}});
+                                                              "head turned by DEGREES about the neck (rigid expressions)"},
+             {"--max-output", "", true, false, "BYTES", "cap on the bytes written (default: 200 times the TRI's size, "
+                                                        "at least 1 MiB)"}});
   if (!args.parse(argc, argv)) return kExitUsage;
   if (args.helpRequested()) return kExitOk;
   if (args.positionals().size() != 1) return args.usageError("expected one FILE.tri");
@@ -128,12 +167,30 @@ int runImportTri(int argc, char** argv) {
   auto head = parseTri(*bytes, in, sink);
   printDiagnostics(sink);
   if (!head) return kExitError;
+  std::uint64_t max_output = std::max<std::uint64_t>(kMinOutputBytes, kMaxOutputRatio * bytes->size());
+  if (args.has("--max-output")) {
+    auto v = parseCount(args.get("--max-output"));
+    if (!v || *v == 0) return args.usageError("--max-output needs a positive number of bytes");
+    max_output = static_cast<std::uint64_t>(*v);
+  }
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    std::fprintf(stderr, "iface import-tri: error: cannot create %s: %s\n", dir.string().c_str(), ec.message().c_str());
+  // Everything is written into a fresh folder beside DIR first (a full disk leaves DIR as it was).
+  fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
+  fs::create_directories(parent, ec);
+  std::string tmp_name = (parent / ("." + dir.filename().string() + ".tmp-XXXXXX")).string();
+  if (dir.filename().empty() || !mkdtemp(tmp_name.data())) {
+    std::fprintf(stderr, "iface import-tri: error: cannot create a folder beside %s: %s\n", dir.string().c_str(),
+                 dir.filename().empty() ? "no folder name" : std::strerror(errno));
     return kExitError;
   }
+  const fs::path tmp = tmp_name;
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code e;
+      if (!p.empty()) fs::remove_all(p, e);
+    }
+  } cleanup{tmp};
   std::string texture = args.get("--texture");
   if (texture.empty()) {
     for (const char* ext : {".jpg", ".png", ".jpeg"}) {
@@ -160,12 +217,40 @@ int runImportTri(int argc, char** argv) {
     degrees = parseNumber(args.get("--head-rotations"));
     if (!degrees) return args.usageError("--head-rotations needs a number of degrees");
   }
-  auto write = [&](const fs::path& p, const Scene& s) {
-    std::string err = writeFile(p.string(), writeVrml(s));
+  std::vector<std::string> files;
+  std::uint64_t written = 0;
+  auto write = [&](const std::string& name, const Scene& s) {
+    std::string text = writeVrml(s);
+    written += text.size();
+    if (written > max_output) {
+      std::fprintf(stderr,
+                   "iface import-tri: error: %s: the import would write more than %llu bytes (the output size limit, "
+                   "%llu times the TRI's size; raise it with --max-output)\n",
+                   in.c_str(), static_cast<unsigned long long>(max_output),
+                   static_cast<unsigned long long>(kMaxOutputRatio));
+      return false;
+    }
+    std::string err = writeFile((tmp / name).string(), text);
     if (!err.empty()) std::fprintf(stderr, "iface import-tri: error: %s\n", err.c_str());
+    files.push_back(name);
     return err.empty();
   };
-  if (!write(dir / "canonical.wrl", *headScene(*head, head->vertices, texture, source, neck))) return kExitError;
+  // The whole import's size is known from the first face: every file is that face with other
+  // points. Refused before anything is written.
+  {
+    std::uint64_t faces = 1 + head->morphs.size() + (args.has("--head-rotations") ? 3 : 0);
+    std::uint64_t each = writeVrml(*headScene(*head, head->vertices, texture, source, neck)).size();
+    if (each * faces > max_output) {
+      std::fprintf(stderr,
+                   "iface import-tri: error: %s: %llu faces of %llu bytes each would be %llu bytes, more than the output "
+                   "size limit of %llu bytes (%llu times the TRI's size; raise it with --max-output)\n",
+                   in.c_str(), static_cast<unsigned long long>(faces), static_cast<unsigned long long>(each),
+                   static_cast<unsigned long long>(each * faces), static_cast<unsigned long long>(max_output),
+                   static_cast<unsigned long long>(kMaxOutputRatio));
+      return kExitError;
+    }
+  }
+  if (!write("canonical.wrl", *headScene(*head, head->vertices, texture, source, neck))) return kExitError;
   std::string order;
   std::set<std::string> used;
   Progress progress("import-tri", "morphs", head->morphs.size());
@@ -178,7 +263,7 @@ int runImportTri(int argc, char** argv) {
     used.insert(name);
     std::vector<Vec3> pts = head->vertices;
     for (std::size_t k = 0; k < morph.indices.size(); ++k) pts[morph.indices[k]] = morph.positions[k];
-    if (!write(dir / (name + ".wrl"), *headScene(*head, pts, texture, source + " morph " + morph.name, neck)))
+    if (!write(name + ".wrl", *headScene(*head, pts, texture, source + " morph " + morph.name, neck)))
       return kExitError;
     order += name + "\n";
   }
@@ -187,17 +272,19 @@ int runImportTri(int argc, char** argv) {
     const char* names[3] = {"head_rot_x", "head_rot_y", "head_rot_z"};
     for (int a = 0; a < 3; ++a) {
       float rot[4] = {a == 0 ? 1.0f : 0.0f, a == 1 ? 1.0f : 0.0f, a == 2 ? 1.0f : 0.0f, angle};
-      if (!write(dir / (std::string(names[a]) + ".wrl"),
+      if (!write(std::string(names[a]) + ".wrl",
                  *headScene(*head, head->vertices, texture, source + " turned about the neck", neck, rot)))
         return kExitError;
       order += std::string(names[a]) + "\n";
     }
   }
-  std::string err = writeFile((dir / "order.txt").string(), order);
+  std::string err = writeFile((tmp / "order.txt").string(), order);
   if (!err.empty()) {
     std::fprintf(stderr, "iface import-tri: error: %s\n", err.c_str());
     return kExitError;
   }
+  files.push_back("order.txt");
+  if (!publish(tmp, dir, files)) return kExitError;
   std::fprintf(stderr, "iface import-tri: %zu vertices, %zu triangles, %zu quads, %zu morphs (%zu difference, %zu stat) -> %s\n",
                head->vertices.size(), head->triangles.size(), head->quads.size(), head->morphs.size(),
                head->difference_morphs, head->morphs.size() - head->difference_morphs, dir.string().c_str());
