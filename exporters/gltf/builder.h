@@ -82,6 +82,8 @@ class Builder {
   std::vector<ShapeRecord> shapes;
   std::map<const Node*, TransformRecord> transforms;
   std::map<const Node*, int> mesh_of_shape;
+  std::map<int, std::size_t> shape_of_mesh;  // glTF mesh -> index in shapes
+  std::size_t expanded_nodes = 0;            // VRML nodes exported so far, USEs counted each time
   std::map<const Node*, int> material_of_appearance;
   std::map<std::string, int> texture_of_url;
   std::string base_dir;  // for texture urls

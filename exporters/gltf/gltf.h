@@ -9,6 +9,7 @@
 
 #include "iface/anim/timeline.h"
 #include "iface/base/diagnostics.h"
+#include "iface/geom/flatten.h"
 #include "iface/rig/rig.h"
 #include "iface/scene/node.h"
 
@@ -29,6 +30,9 @@ struct GltfOptions {
   // Write every morph target densely (no sparse accessors, zeros stored): what other exporters
   // write; for comparisons (bench/bake_bench).
   bool dense_targets = false;
+  // Cap on the VRML nodes exported with every USE expanded (glTF has no shared subtrees).
+  // Unit: nodes.
+  std::size_t max_expanded_nodes = kDefaultMaxExpandedNodes;
 };
 
 // What an export did, for the command's report and the tests.

@@ -10,6 +10,7 @@
 
 #include "exporters/gltf/builder.h"
 #include "iface/base/file_io.h"
+#include "iface/base/text.h"
 #include "iface/geom/flatten.h"
 #include "iface/render/image.h"
 #include "iface/scene/expand.h"
@@ -134,6 +135,9 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool& unlit) {
   if (it != material_of_appearance.end() && !has_colors) return it->second;
   tinygltf::Material m;
   const Node* mat = app ? app->child("material") : nullptr;
+  // Only a Material carries a material (clause 6.5); an unresolved EXTERNPROTO instance there
+  // (its interface need not have any Material field) exports as no Material.
+  if (mat && !(mat->type->builtin && mat->type->name == "Material")) mat = nullptr;
   if (!mat) {
     // No Material: VRML draws it unlit (clause 6.5: lighting off), in the texture or vertex colours, else white.
     unlit = true;
@@ -162,7 +166,8 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool& unlit) {
       int t = exportTexture(tex);
       if (t >= 0) {
         m.pbrMetallicRoughness.baseColorTexture.index = t;
-        if (const Node* tt = app->child("textureTransform")) {
+        const Node* tt = app->child("textureTransform");
+        if (tt && tt->type->builtin && tt->type->name == "TextureTransform") {
           // Clause 6.53: Tc' = -C * S * R * C * T * Tc in (s, t); glTF's v runs down (v = 1 - t),
           // so the matrix is conjugated by that flip, then split into offset, rotation and scale.
           const auto& c = tt->value("center").floats();
@@ -413,6 +418,7 @@ int Builder::exportShape(const Node* shape) {
   model.meshes.push_back(mesh);
   rec.mesh = static_cast<int>(model.meshes.size() - 1);
   mesh_of_shape[shape] = rec.mesh;
+  shape_of_mesh[rec.mesh] = shapes.size();
   shapes.push_back(std::move(rec));
   if (report) {
     ++report->meshes;
@@ -544,6 +550,14 @@ void Builder::exportChildren(const FieldValue& children, std::vector<int>& out, 
 
 int Builder::exportNode(const Node* n, int depth) {
   if (!n || depth > 512) return -1;
+  // Every USE becomes a copy in glTF (a node has one parent): the expanded tree is bounded.
+  if (++expanded_nodes > opts.max_expanded_nodes) {
+    if (expanded_nodes == opts.max_expanded_nodes + 1)
+      sink.error(n->loc, "the scene has more than " + std::to_string(opts.max_expanded_nodes) +
+                             " nodes once every USE and PROTO instance is expanded (the expanded-node limit; raise it "
+                             "with --max-expanded)");
+    return -1;
+  }
   if (!n->type->builtin) {
     warnNotCarried(n, "an EXTERNPROTO that was not resolved cannot be expanded");
     return -1;
@@ -558,8 +572,9 @@ int Builder::exportNode(const Node* n, int depth) {
     node.mesh = mesh;
     model.nodes.push_back(node);
     int idx = static_cast<int>(model.nodes.size() - 1);
-    for (ShapeRecord& r : shapes)
-      if (r.mesh == mesh) r.nodes.push_back(idx);
+    // The record of the mesh, by index (a scan of every shape per instance was quadratic).
+    auto rec = shape_of_mesh.find(mesh);
+    if (rec != shape_of_mesh.end()) shapes[rec->second].nodes.push_back(idx);
     return idx;
   }
   if (t == "Group" || t == "Anchor" || t == "Billboard" || t == "Collision" || t == "Switch" || t == "LOD") {
@@ -652,6 +667,62 @@ std::string base64(const std::vector<unsigned char>& d) {
   return out;
 }
 
+// glTF strings are JSON strings, which must be UTF-8 (glTF 2.0 section 3.2; RFC 8259 section 8.1).
+// VRML97 text is UTF-8 too (clause 4.1), but files in the wild hold Latin-1 names and titles: those
+// bytes are read as Latin-1, and the count of strings so changed is returned for one warning.
+struct Utf8Fixer {
+  std::size_t fixed = 0;
+  std::string first;  // the first string changed, for the warning
+  void fix(std::string& s) {
+    if (isUtf8(s)) return;
+    s = toUtf8(s);
+    if (fixed++ == 0) first = s;
+  }
+  tinygltf::Value fix(const tinygltf::Value& v) {
+    if (v.IsString()) {
+      std::string t = v.Get<std::string>();
+      fix(t);
+      return tinygltf::Value(std::move(t));
+    }
+    if (v.IsArray()) {
+      tinygltf::Value::Array a;
+      for (std::size_t i = 0; i < v.ArrayLen(); ++i) a.push_back(fix(v.Get(static_cast<int>(i))));
+      return tinygltf::Value(std::move(a));
+    }
+    if (v.IsObject()) {
+      tinygltf::Value::Object o;
+      for (const std::string& k : v.Keys()) {
+        std::string key = k;
+        fix(key);
+        o[key] = fix(v.Get(k));
+      }
+      return tinygltf::Value(std::move(o));
+    }
+    return v;
+  }
+  void fix(tinygltf::Model& m) {
+    auto names = [&](auto& list) {
+      for (auto& x : list) {
+        fix(x.name);
+        x.extras = fix(x.extras);
+      }
+    };
+    names(m.nodes);
+    names(m.meshes);
+    names(m.materials);
+    names(m.animations);
+    names(m.scenes);
+    names(m.cameras);
+    names(m.lights);
+    names(m.textures);
+    names(m.images);
+    names(m.accessors);
+    names(m.bufferViews);
+    for (auto& im : m.images) fix(im.uri);
+    m.asset.extras = fix(m.asset.extras);
+  }
+};
+
 }  // namespace
 
 // tinygltf writes the JSON; the container is written here. tinygltf takes a buffer's byteLength
@@ -666,10 +737,20 @@ bool Builder::finish(std::string& out) {
   std::vector<unsigned char> data = std::move(bin);
   bin.clear();
   if (!data.empty()) model.buffers.insert(model.buffers.begin(), tinygltf::Buffer{});
+  Utf8Fixer utf8;
+  utf8.fix(model);
+  if (utf8.fixed)
+    sink.warning({}, "glTF: " + std::to_string(utf8.fixed) + " name(s) or text(s) were not UTF-8 (the first: '" +
+                         utf8.first + "'); their other bytes were read as Latin-1");
   tinygltf::TinyGLTF io;
   std::ostringstream os;
-  if (!io.WriteGltfSceneToStream(&model, os, /*prettyPrint=*/false, /*writeBinary=*/false)) {
-    sink.error({}, "glTF: writing failed");
+  try {
+    if (!io.WriteGltfSceneToStream(&model, os, /*prettyPrint=*/false, /*writeBinary=*/false)) {
+      sink.error({}, "glTF: writing failed");
+      return false;
+    }
+  } catch (const std::exception& e) {  // nlohmann::json inside tinygltf; no exception leaves the exporter
+    sink.error({}, std::string("glTF: writing failed: ") + e.what());
     return false;
   }
   nlohmann::json j = nlohmann::json::parse(os.str(), nullptr, false);

@@ -18,6 +18,8 @@ std::vector<OptionSpec> gltfOutputOptions() {
           {"--draco", "", false, false, "", "compress base meshes with Draco (KHR_draco_mesh_compression)"},
           {"--meshopt", "", false, false, "", "compress everything with meshoptimizer (EXT_meshopt_compression, "
                                               "KHR_mesh_quantization)"},
+          {"--max-expanded", "", true, false, "NODES", "cap on the nodes exported with every USE expanded (default "
+                                                       "1000000)"},
           {"--quiet", "-q", false, false, "", "do not print warnings"}};
 }
 
@@ -32,6 +34,14 @@ bool gltfOptionsFrom(const Args& args, GltfOptions& o) {
   else {
     args.usageError("the output must end in .glb or .gltf");
     return false;
+  }
+  if (args.has("--max-expanded")) {
+    auto n = parseCount(args.get("--max-expanded"));
+    if (!n || *n < 1) {
+      args.usageError("--max-expanded needs a positive number of nodes");
+      return false;
+    }
+    o.max_expanded_nodes = static_cast<std::size_t>(*n);
   }
   o.draco = args.has("--draco");
   o.meshopt = args.has("--meshopt");

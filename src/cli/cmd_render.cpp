@@ -39,6 +39,8 @@ std::vector<OptionSpec> pictureOptions() {
       {"--samples", "", true, false, "N", "supersampling: N x N samples per pixel, 1..8 (default 3)"},
       {"--background", "", true, false, "R,G,B", "background colour, components 0..1 (default: the scene's or grey)"},
       {"--transparent", "", false, false, "", "transparent background (alpha = coverage)"},
+      {"--max-expanded", "", true, false, "NODES", "cap on the nodes drawn with every USE expanded (default 1000000)"},
+      {"--max-memory", "", true, false, "BYTES", "cap on the expanded meshes in memory (default 2 GiB)"},
   };
 }
 
@@ -93,6 +95,22 @@ bool pictureOptionsFrom(const Args& args, RenderOptions& out) {
     out.background = Vec3{c[0], c[1], c[2]};
   }
   out.transparent_background = args.has("--transparent");
+  if (args.has("--max-expanded")) {
+    auto n = parseCount(args.get("--max-expanded"));
+    if (!n || *n < 1) {
+      args.usageError("--max-expanded needs a positive number of nodes");
+      return false;
+    }
+    out.max_expanded_nodes = static_cast<std::size_t>(*n);
+  }
+  if (args.has("--max-memory")) {
+    auto n = parseCount(args.get("--max-memory"));
+    if (!n || *n < 1) {
+      args.usageError("--max-memory needs a positive number of bytes");
+      return false;
+    }
+    out.max_memory_bytes = static_cast<std::size_t>(*n);
+  }
   return true;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace iface {
 
@@ -21,5 +22,12 @@ std::string formatDouble(double v);
 void appendQuoted(std::string& out, const std::string& s);
 // JSON string quoting (RFC 8259), for --json outputs.
 void appendJsonString(std::string& out, const std::string& s);
+
+// True when the bytes are well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most
+// U+10FFFF).
+bool isUtf8(std::string_view s);
+// The text as UTF-8: well-formed sequences are kept, and every other byte is read as Latin-1
+// (ISO 8859-1, what files that are not UTF-8 mostly hold) and encoded as that code point.
+std::string toUtf8(std::string_view s);
 
 }  // namespace iface

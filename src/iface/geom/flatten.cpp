@@ -12,7 +12,11 @@ class Walker {
   Walker(const Scene& s, const FlattenOptions& o, const SceneVisitor& visit) : scene_(s), opts_(o), visit_(visit) {}
 
   void node(const Node* n, const Mat4& m, int depth) {
-    if (!n || depth > 1024) return;
+    if (!n || depth > 1024 || stopped_) return;
+    if (++visits_ > opts_.max_expanded_nodes) {
+      stopped_ = true;
+      return;
+    }
     if (std::find(stack_.begin(), stack_.end(), n) != stack_.end()) return;  // defensive: no cycles
     const std::string& t = n->type->name;
     if (!n->type->builtin) return;  // an unexpanded PROTO instance: nothing known to draw
@@ -46,12 +50,15 @@ class Walker {
   void children(const FieldValue& v, const Mat4& m, int depth) {
     for (const Node* c : v.nodes()) node(c, m, depth + 1);
   }
+  bool stopped() const { return stopped_; }
 
  private:
   const Scene& scene_;
   const FlattenOptions& opts_;
   const SceneVisitor& visit_;
   std::vector<const Node*> stack_;
+  std::size_t visits_ = 0;
+  bool stopped_ = false;
 };
 
 }  // namespace
@@ -61,17 +68,19 @@ Mat4 transformMatrix(const Node& n) {
                        rotationOf(n.value("scaleOrientation")), vec3Of(n.value("center")));
 }
 
-void walkScene(const Scene& scene, const FlattenOptions& opts, const SceneVisitor& visit) {
+bool walkScene(const Scene& scene, const FlattenOptions& opts, const SceneVisitor& visit) {
   Walker w(scene, opts, visit);
   for (const Node* n : scene.root.rootNodes()) w.node(n, Mat4::identity(), 0);
+  return !w.stopped();
 }
 
-std::vector<DrawItem> flattenScene(const Scene& scene, const FlattenOptions& opts) {
+std::vector<DrawItem> flattenScene(const Scene& scene, const FlattenOptions& opts, bool* complete) {
   std::vector<DrawItem> out;
-  walkScene(scene, opts, [&](const Node& n, const Mat4& world, const std::vector<const Node*>& ancestors) {
+  bool done = walkScene(scene, opts, [&](const Node& n, const Mat4& world, const std::vector<const Node*>& ancestors) {
     if (n.type->name != "Shape") return;
     out.push_back({&n, n.child("geometry"), world, ancestors});
   });
+  if (complete) *complete = done;
   return out;
 }
 

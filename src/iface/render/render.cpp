@@ -147,7 +147,11 @@ Surface surfaceOf(const Node* shape, TextureCache* textures, DiagnosticSink& sin
   Surface s;
   const Node* app = shape ? shape->child("appearance") : nullptr;
   if (!app) return s;
-  if (const Node* mat = app->child("material")) {
+  const Node* mat = app->child("material");
+  // Only a Material lights the surface (clause 6.5); anything else there (an unresolved
+  // EXTERNPROTO instance) is drawn as if there were none.
+  if (mat && !(mat->type->builtin && mat->type->name == "Material")) mat = nullptr;
+  if (mat) {
     auto clamp01 = [](float f) { return std::clamp(f, 0.0f, 1.0f); };
     auto color = [&](const char* f) {
       Vec3 c = vec3Of(mat->value(f));
@@ -177,17 +181,38 @@ std::string baseDirOf(const Scene& scene, const RenderOptions& opts) {
 }
 
 // Expands, flattens and triangulates. Textures are loaded only when `base_dir` is given.
-PreparedScene prepare(const Scene& scene, const std::string& base_dir, DiagnosticSink& sink) {
+// What the prepared (expanded, triangulated, world-space) scene may take in memory: every USE of
+// a mesh is a copy here, so a million Shapes using one mesh are a million meshes. Unit: bytes.
+std::size_t preparedBytes(const Prepared& p) {
+  const TriMesh& m = p.mesh;
+  return sizeof(Prepared) + m.positions.size() * sizeof(Vec3) + m.normals.size() * sizeof(Vec3) +
+         m.colors.size() * sizeof(Vec3) + m.texcoords.size() * 8 + m.indices.size() * 4 + m.source_coord.size() * 4 +
+         p.ancestors.size() * sizeof(const Node*);
+}
+
+PreparedScene prepare(const Scene& scene, const std::string& base_dir, DiagnosticSink& sink,
+                      std::size_t max_expanded_nodes = kDefaultMaxExpandedNodes,
+                      std::size_t max_bytes = kDefaultMaxPreparedBytes) {
   PreparedScene ps;
   if (!base_dir.empty()) ps.textures = std::make_unique<TextureCache>(base_dir);
   ps.expanded = expandPrototypes(scene, sink);
   const Scene& s = ps.expanded ? *ps.expanded : scene;
   std::vector<DrawItem> shapes;
-  walkScene(s, FlattenOptions{}, [&](const Node& n, const Mat4& m, const std::vector<const Node*>& ancestors) {
+  FlattenOptions fo;
+  fo.max_expanded_nodes = max_expanded_nodes;
+  bool complete = walkScene(s, fo, [&](const Node& n, const Mat4& m, const std::vector<const Node*>& ancestors) {
     if (n.type->name == "Shape") shapes.push_back({&n, n.child("geometry"), m, ancestors});
     else collectEnv(n, m, ancestors, ps.env);
   });
+  if (!complete) {
+    sink.error({scene.file, 0, 0}, "the scene has more than " + std::to_string(max_expanded_nodes) +
+                                       " nodes once every USE and PROTO instance is expanded (the expanded-node "
+                                       "limit; raise it with --max-expanded)");
+    shapes.clear();
+    return ps;
+  }
   std::set<std::string> skipped;
+  std::size_t bytes = 0;
   for (const DrawItem& d : shapes) {
     if (!d.geometry) continue;
     Prepared p;
@@ -209,6 +234,14 @@ PreparedScene prepare(const Scene& scene, const std::string& base_dir, Diagnosti
     p.surface = surfaceOf(d.shape, ps.textures.get(), sink);
     p.surface.vertex_colors = !p.mesh.colors.empty();
     p.ancestors = d.ancestors;
+    bytes += preparedBytes(p);
+    if (bytes > max_bytes) {
+      sink.error({scene.file, 0, 0}, "the expanded scene takes more than " + std::to_string(max_bytes >> 20) +
+                                         " MiB of meshes (every USE is a copy when drawn; the expanded size limit; "
+                                         "raise it with --max-memory)");
+      ps.items.clear();
+      return ps;
+    }
     ps.items.push_back(std::move(p));
   }
   return ps;
@@ -648,7 +681,7 @@ Image renderScene(const Scene& scene, const RenderOptions& opts, DiagnosticSink&
   const int ss = std::clamp(opts.supersample, 1, 8);
   const int sw = width * ss, sh = height * ss;
 
-  PreparedScene ps = prepare(scene, baseDirOf(scene, opts), sink);
+  PreparedScene ps = prepare(scene, baseDirOf(scene, opts), sink, opts.max_expanded_nodes, opts.max_memory_bytes);
   if (ps.env.other_lights)
     sink.note({}, "PointLight and SpotLight are not drawn by the preview renderer (DirectionalLights are)");
   const Camera cam = cameraForPrepared(ps, opts, sink);

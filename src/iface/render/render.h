@@ -7,6 +7,7 @@
 // clocks), so the same input gives the same pixels.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "iface/base/diagnostics.h"
 #include "iface/base/math.h"
+#include "iface/geom/flatten.h"
 #include "iface/render/image.h"
 #include "iface/scene/node.h"
 
@@ -55,6 +57,9 @@ enum class Shading {
   kGouraud,   // lit at the vertices, colours interpolated
 };
 
+// Default cap on the memory of a drawn scene's meshes once expanded. Unit: bytes (2 GiB).
+inline constexpr std::size_t kDefaultMaxPreparedBytes = std::size_t{2} << 30;
+
 struct RenderOptions {
   int width = 512;   // pixels
   int height = 512;  // pixels
@@ -74,6 +79,10 @@ struct RenderOptions {
   // Directory against which relative texture urls are resolved; when empty, the directory of the
   // scene's file (Scene::file).
   std::string base_dir;
+  // Caps on the expanded scene (every USE followed, each a copy): node visits, and the bytes of the
+  // world-space meshes. Exceeding one is an error (nothing drawn). Units: nodes; bytes.
+  std::size_t max_expanded_nodes = kDefaultMaxExpandedNodes;
+  std::size_t max_memory_bytes = kDefaultMaxPreparedBytes;
   // Called with the fraction done (0..1) while drawing; may be empty.
   std::function<void(double)> progress;
 };
