@@ -8,3 +8,9 @@ iface_add_gtest(anim_cli_test
   SOURCES anim_cli_test.cpp
   DEPS iface_base LABELS cli)
 add_dependencies(anim_cli_test iface)
+
+# Hostile input and output paths (docs/reliability.md).
+iface_add_gtest(hostile_cli_test
+  SOURCES hostile_cli_test.cpp
+  DEPS iface_base LABELS cli)
+add_dependencies(hostile_cli_test iface)

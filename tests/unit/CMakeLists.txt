@@ -52,3 +52,8 @@ add_dependencies(render_cli_test iface sample_head)
 iface_add_gtest(vrml_bake_test
   SOURCES bake/vrml_bake_test.cpp
   DEPS iface_vrml_bake iface_vrml97 LABELS rig)
+
+# Hostile input and safe output (docs/reliability.md); label parser: the sanitizer run takes it.
+iface_add_gtest(hostile_test
+  SOURCES hostile/hostile_test.cpp hostile/output_test.cpp
+  DEPS iface_rig iface_render iface_anim_parsers iface_tri iface_vrml97 iface_vrml_writer ZLIB::ZLIB LABELS parser)
