@@ -133,9 +133,12 @@ TEST(HostileCli, DefUseDoublingIsAnErrorInConvert) {
     text += "DEF L" + std::to_string(i) + " Group { children [ USE L" + std::to_string(i - 1) + " USE L" +
             std::to_string(i - 1) + " ] }\n";
   test::writeText(dir + "/double.wrl", text);
-  auto r = run("ulimit -v 4000000; " + iface() + " convert " + dir + "/double.wrl -o " + dir + "/double.glb");
+  // A lower limit than the default keeps the test short; the shape of the input is the same.
+  auto r = run("ulimit -v 4000000; " + iface() + " convert --max-expanded 50000 " + dir + "/double.wrl -o " + dir +
+               "/double.glb");
   EXPECT_EQ(r.status, 1);
-  EXPECT_THAT(r.err, HasSubstr("(the expanded-node limit; raise it with --max-expanded)"));
+  EXPECT_THAT(r.err, HasSubstr("more than 50000 nodes once every USE and PROTO instance is expanded (the expanded-node "
+                               "limit; raise it with --max-expanded)"));
   EXPECT_FALSE(fs::exists(dir + "/double.glb"));
 }
 
@@ -147,17 +150,18 @@ TEST(HostileCli, DefChainIsBoundedInConvert) {
   for (int i = 1; i < 4000; ++i)
     text += "DEF N" + std::to_string(i) + " Transform { children USE N" + std::to_string(i - 1) + " }\n";
   test::writeText(dir + "/chain.wrl", text);
-  auto r = run("ulimit -v 4000000; " + iface() + " convert " + dir + "/chain.wrl -o " + dir + "/chain.glb");
+  auto r = run("ulimit -v 4000000; " + iface() + " convert --max-expanded 50000 " + dir + "/chain.wrl -o " + dir +
+               "/chain.glb");
   EXPECT_EQ(r.status, 1);
-  EXPECT_THAT(r.err, HasSubstr("more than 1000000 nodes once every USE and PROTO instance is expanded"));
-  // The first 500 make 1 + 2 + ... + 500 = 125,250 nodes: within the limit, converted.
+  EXPECT_THAT(r.err, HasSubstr("more than 50000 nodes once every USE and PROTO instance is expanded"));
+  // The first 200 make 1 + 2 + ... + 200 = 20,100 nodes: within the limit, converted.
   std::string small = "#VRML V2.0 utf8\nDEF N0 Shape { geometry Box {} }\n";
-  for (int i = 1; i < 500; ++i)
+  for (int i = 1; i < 200; ++i)
     small += "DEF N" + std::to_string(i) + " Transform { children USE N" + std::to_string(i - 1) + " }\n";
   test::writeText(dir + "/small.wrl", small);
-  auto ok = run(iface() + " convert -q " + dir + "/small.wrl -o " + dir + "/small.glb");
+  auto ok = run(iface() + " convert -q --max-expanded 50000 " + dir + "/small.wrl -o " + dir + "/small.glb");
   EXPECT_EQ(ok.status, 0) << ok.err;
-  EXPECT_THAT(ok.err, HasSubstr("125250 nodes"));
+  EXPECT_THAT(ok.err, HasSubstr("20100 nodes"));
 }
 
 }  // namespace

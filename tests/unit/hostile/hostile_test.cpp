@@ -303,14 +303,14 @@ TEST(HostileAnim, IncludeFanOutHasATotalCap) {
   auto lib = library("Action Smile 0 inf 1\na 0 0 inf 0 constant 1\n", table);
   std::map<std::string, std::string> files;
   for (int i = 0; i < 5; ++i) files["f" + std::to_string(i)] = repeat("at 0 include f" + std::to_string(i + 1) + "\n", 10);
-  files["f5"] = "at 0 start Smile\n";
+  files["f0"] = "group g alpha 1\n" + files["f0"];
+  files["f5"] = "at 0 start Smile in g\n";
   anim::IncludeReader reader = [&](const std::string& path, const std::string&) {
     return Result<anim::IncludedFile>(anim::IncludedFile{path, files.at(path)});
   };
   DiagnosticSink sink;
   auto t0 = std::chrono::steady_clock::now();
   EXPECT_FALSE(anim::loadScript(files["f0"], "f0", *lib, sink, reader).has_value());
-  std::fprintf(stderr, "%s", sink.formatAll().substr(0, 600).c_str());
   EXPECT_THAT(sink.formatAll(), HasSubstr("more than 10000 includes in one script, all files together (the include count limit)"));
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
 }
