@@ -29,6 +29,12 @@ set(IFACE_GENERATED_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 configure_file(src/iface/base/version.h.in ${IFACE_GENERATED_INCLUDE_DIR}/iface/base/version.h @ONLY)
 set(IFACE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${IFACE_GENERATED_INCLUDE_DIR})
 
+if(IFACE_FUZZ)
+  # Coverage instrumentation for every project library, so that the fuzz targets (fuzz/) steer by
+  # the readers' branches; libFuzzer's main is linked only into the fuzz executables.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(parsers)
 add_subdirectory(exporters)

@@ -12,6 +12,7 @@
 #include "iface/bake/baked.h"
 #include "iface/base/diagnostics.h"
 #include "iface/base/resolver.h"
+#include "iface/geom/flatten.h"
 #include "iface/rig/rig.h"
 #include "iface/scene/node.h"
 
@@ -33,6 +34,9 @@ struct GltfOptions {
   bool dense_targets_everywhere = false;
   // Where ImageTexture files come from (--root, size caps); null: a FileResolver with no root.
   std::shared_ptr<Resolver> resolver;
+  // Cap on the VRML nodes exported with every USE expanded (glTF has no shared subtrees).
+  // Unit: nodes.
+  std::size_t max_expanded_nodes = kDefaultMaxExpandedNodes;
 };
 
 // What an export did, for the command's report and the tests.

@@ -23,6 +23,8 @@ std::vector<OptionSpec> gltfOutputOptions() {
                                               "KHR_mesh_quantization)"},
           {"--dense-targets", "", false, false, "", "store every morph target densely (no sparse or data-less "
                                                     "accessors), for viewers with sparse-accessor bugs (docs/viewers.md)"},
+          {"--max-expanded", "", true, false, "NODES", "cap on the nodes exported with every USE expanded (default "
+                                                       "1000000)"},
           {"--quiet", "-q", false, false, "", "do not print warnings"}};
 }
 
@@ -37,6 +39,14 @@ bool gltfOptionsFrom(const Args& args, GltfOptions& o) {
   else {
     args.usageError("the output must end in .glb or .gltf");
     return false;
+  }
+  if (args.has("--max-expanded")) {
+    auto n = parseCount(args.get("--max-expanded"));
+    if (!n || *n < 1) {
+      args.usageError("--max-expanded needs a positive number of nodes");
+      return false;
+    }
+    o.max_expanded_nodes = static_cast<std::size_t>(*n);
   }
   o.draco = args.has("--draco");
   o.meshopt = args.has("--meshopt");

@@ -33,3 +33,8 @@ iface_add_gtest(resolver_cli_test
   SOURCES resolver_cli_test.cpp
   DEPS iface_base LABELS cli TIMEOUT 120)
 add_dependencies(resolver_cli_test iface)
+# Hostile input and output paths (docs/reliability.md).
+iface_add_gtest(hostile_cli_test
+  SOURCES hostile_cli_test.cpp
+  DEPS iface_base LABELS cli)
+add_dependencies(hostile_cli_test iface)

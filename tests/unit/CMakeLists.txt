@@ -82,3 +82,7 @@ iface_add_gtest(legacy_read_test
 iface_add_gtest(speech_test
   SOURCES speech/speech_test.cpp
   DEPS iface_speech LABELS unit)
+# Hostile input and safe output (docs/reliability.md); label parser: the sanitizer run takes it.
+iface_add_gtest(hostile_test
+  SOURCES hostile/hostile_test.cpp hostile/output_test.cpp
+  DEPS iface_rig iface_render iface_anim_parsers iface_tri iface_vrml97 iface_vrml_writer ZLIB::ZLIB LABELS parser)

@@ -7,6 +7,7 @@
 // clocks), so the same input gives the same pixels.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "iface/base/diagnostics.h"
 #include "iface/base/math.h"
 #include "iface/base/resolver.h"
+#include "iface/geom/flatten.h"
 #include "iface/render/image.h"
 #include "iface/render/texture.h"
 #include "iface/scene/node.h"
@@ -58,6 +60,9 @@ enum class Shading {
   kGouraud,   // lit at the vertices, colours interpolated
 };
 
+// Default cap on the memory of a drawn scene's meshes once expanded. Unit: bytes (2 GiB).
+inline constexpr std::size_t kDefaultMaxPreparedBytes = std::size_t{2} << 30;
+
 struct RenderOptions {
   int width = 512;   // pixels
   int height = 512;  // pixels
@@ -83,6 +88,10 @@ struct RenderOptions {
   // When set, textures come from this cache (and stay decoded in it for the next render): a
   // contact sheet decodes each image once instead of once per tile.
   std::shared_ptr<TextureCache> textures;
+  // Caps on the expanded scene (every USE followed, each a copy): node visits, and the bytes of the
+  // world-space meshes. Exceeding one is an error (nothing drawn). Units: nodes; bytes.
+  std::size_t max_expanded_nodes = kDefaultMaxExpandedNodes;
+  std::size_t max_memory_bytes = kDefaultMaxPreparedBytes;
   // Called with the fraction done (0..1) while drawing; may be empty.
   std::function<void(double)> progress;
 };
