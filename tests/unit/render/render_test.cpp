@@ -1,6 +1,7 @@
 // The preview rasterizer. Every expected pixel is worked out by hand from the camera and the
 // VRML97 lighting equations (clause 4.14.4) in the comments.
 #include "iface/render/render.h"
+#include "iface/base/resolver.h"
 
 #include <gtest/gtest.h>
 
@@ -229,7 +230,7 @@ TEST(Render, SharedTextureCacheDecodesEachFileOnce) {
   RenderOptions own = plain(4, 4);
   own.camera = frontCamera(1, kHalfPi);
   RenderOptions shared = own;
-  shared.textures = std::make_shared<TextureCache>(dir);
+  shared.textures = std::make_shared<TextureCache>(defaultFileResolver(), dir);
   Image expect = renderScene(*a, own, sink);
   EXPECT_EQ(expect.at(1, 1), (Rgba{200, 40, 90, 255}));
   EXPECT_EQ(renderScene(*a, shared, sink).rgba, expect.rgba);
