@@ -63,4 +63,10 @@ bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* timeline, const G
 bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOptions& opts, std::string& out,
                GltfReport* report, DiagnosticSink& sink);
 
+// The face without animation (a literal nullptr picks this one, for either of the above).
+inline bool rigToGltf(const FaceRig& rig, std::nullptr_t, const GltfOptions& opts, std::string& out,
+                      GltfReport* report, DiagnosticSink& sink) {
+  return rigToGltf(rig, static_cast<const BakedAnimation*>(nullptr), opts, out, report, sink);
+}
+
 }  // namespace iface
