@@ -217,7 +217,8 @@ def test_bake_glb(iface, tiny_rig):
     weights = np.array([[0, 0, 0], [1, 0.5, 0]], dtype=np.float32)
     doc, binary = glb_parts(iface.bake_glb(tiny_rig, weights, fps=1))
     mesh = doc["meshes"][0]
-    assert mesh["extras"]["targetNames"] == ["jaw", "brow", "turn"]
+    # Only the expressions that move the mesh are its targets: turn is rigid (a node rotation).
+    assert mesh["extras"]["targetNames"] == ["jaw", "brow"]
     prim = mesh["primitives"][0]
     pos = read_vec3(doc, binary, prim["attributes"]["POSITION"])
     # Each render vertex's jaw delta is (0, -0.5, 0) where it came from point 0, else 0.

@@ -49,7 +49,7 @@ add_subdirectory(anim)
 
 iface_add_gtest(rig_test
   SOURCES rig/rig_test.cpp rig/topology_test.cpp rig/refine_test.cpp rig/morph_test.cpp
-  DEPS iface_rig LABELS rig)
+  DEPS iface_rig ZLIB::ZLIB LABELS rig)
 
 iface_add_gtest(render_test
   SOURCES render/render_test.cpp

@@ -250,10 +250,11 @@ class RigReader {
     rig.canonical_text_ = std::move(*text);
     rig.canonical_name_ = name_ + "#canonical";
     if (!mesh.empty()) {
-      // The canonical values in binary: no parsing now (canonicalScene() parses on first use).
+      // The canonical values in binary, checked against META. The scene is still parsed and its
+      // keys bound below: a crafted file can name a node of the wrong type in META, and only the
+      // scene tells (docs/reliability.md); the binary values must then agree with it.
       std::string error;
       if (!RigMeshSection::decode(mesh, rig, error)) return fail("MESH: " + error);
-      return readDeltas(deltas, rig);
     }
     DiagnosticSink scene_sink;
     ParseOptions po;

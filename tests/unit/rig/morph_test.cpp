@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <zlib.h>
+
 #include "iface/rig/rig.h"
 #include "unit/vrml97/helpers.h"
 
@@ -108,10 +110,23 @@ std::string withoutSection(const std::string& bytes, const char tag[4]) {
   return out;
 }
 
+// The file's closing CRC section (16-byte header, 4-byte CRC-32 of every byte before it) computed
+// again after a test has edited the bytes before it, as a writer would.
+std::string withFreshCrc(std::string bytes) {
+  bytes.resize(bytes.size() - 20);
+  auto crc = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size())));
+  bytes += "CRC ";
+  bytes.append(4, '\0');
+  std::uint64_t four = 4;
+  bytes.append(reinterpret_cast<const char*>(&four), 8);
+  bytes.append(reinterpret_cast<const char*>(&crc), 4);
+  return bytes;
+}
+
 TEST(RigFile, MeshSectionAndOlderFiles) {
   auto rig = triangleRig();
   const std::string bytes = rig->toBytes();
-  const std::string older = withoutSection(bytes, "MESH");  // what files written before MESH hold
+  const std::string older = withFreshCrc(withoutSection(bytes, "MESH"));  // what files written before MESH hold
   ASSERT_LT(older.size(), bytes.size());
   // The MESH section: a 16-byte header and a payload of the mesh count, the point count, 3 points
   // of 12 bytes and the transform count (0): 48 bytes.
@@ -138,10 +153,12 @@ TEST(RigFile, MeshSectionAndOlderFiles) {
 TEST(RigFile, MeshSectionDisagreeingWithMetaIsAnError) {
   auto rig = triangleRig();
   std::string bytes = rig->toBytes();
-  // The MESH payload is last: its first u32 is the mesh count. Make it 2.
-  std::size_t mesh_payload = bytes.size() - 48;
+  // The MESH payload comes last before the 20-byte CRC section: its first u32 is the mesh count.
+  // Make it 2 (and the CRC right again, so that the check reached is MESH's own).
+  std::size_t mesh_payload = bytes.size() - 20 - 48;
   ASSERT_EQ(bytes.compare(mesh_payload - 16, 4, "MESH"), 0);
   bytes[mesh_payload] = 2;
+  bytes = withFreshCrc(bytes);
   DiagnosticSink sink;
   EXPECT_FALSE(FaceRig::fromBytes(bytes, "bad.rig", sink));
   EXPECT_NE(sink.formatAll().find("bad.rig: error: rig file: MESH: the mesh count does not match META"), std::string::npos)
