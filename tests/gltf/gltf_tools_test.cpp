@@ -233,6 +233,11 @@ TEST(GltfTools, JaneBakesWithTheDemoScript) {
   auto ex = test::run(iface() + " extract --dir " + dir + "/jane --order " + src + "/samples/facegen/jane-ble.txt -o " + dir +
                       "/jane.rig");
   ASSERT_EQ(ex.status, 0) << ex.err;
+  auto info = test::run(iface() + " rig info " + dir + "/jane.rig --json");
+  ASSERT_EQ(info.status, 0) << info.err;
+  std::size_t moved_meshes = 0;
+  for (const auto& e : json::parse(info.out)["expressions"]) moved_meshes += e["meshes"].size();
+  ASSERT_GT(moved_meshes, 0u);
   std::string actions;
   for (const auto& e : fs::directory_iterator(src + "/samples/anim"))
     if (e.path().extension() == ".act") actions += " --actions " + e.path().string();
@@ -244,7 +249,10 @@ TEST(GltfTools, JaneBakesWithTheDemoScript) {
     auto v = validate({glb});
     EXPECT_EQ(v[0]["errors"], 0) << v[0].dump();
     json got = inspect(glb, "--times 10");
-    EXPECT_EQ(got["meshes"][0]["morphTargets"], 17) << mode;
+    // One target per (expression, mesh it moves): the rig's own count of moved meshes.
+    std::size_t targets = 0;
+    for (const auto& m : got["meshes"]) targets += m["morphTargets"].get<std::size_t>();
+    EXPECT_EQ(targets, moved_meshes) << mode;
     EXPECT_EQ(got["animations"][0]["duration"], 60) << mode;
   }
 }

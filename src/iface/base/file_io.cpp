@@ -30,13 +30,7 @@ ReadFiles& readFiles() {
   return r;
 }
 
-void noteRead(std::FILE* f) {
-  struct stat st {};
-  if (fstat(fileno(f), &st) != 0) return;
-  ReadFiles& r = readFiles();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  r.ids.emplace(st.st_dev, st.st_ino);
-}
+void noteRead(std::FILE* f) { noteInputFile(fileno(f)); }
 
 bool wasRead(const struct stat& st) {
   ReadFiles& r = readFiles();
@@ -45,6 +39,14 @@ bool wasRead(const struct stat& st) {
 }
 
 }  // namespace
+
+void noteInputFile(int fd) {
+  struct stat st {};
+  if (fstat(fd, &st) != 0) return;
+  ReadFiles& r = readFiles();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.ids.emplace(st.st_dev, st.st_ino);
+}
 
 bool isGzip(std::string_view bytes) {
   return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&

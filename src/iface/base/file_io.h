@@ -35,4 +35,8 @@ Result<std::string> readMaybeGzipFile(const std::string& path,
 // Writes a whole file (through a temporary name, renamed into place). Returns an error message or "".
 std::string writeFile(const std::string& path, std::string_view data);
 
+// Records the open file `fd` as an input of this process, so that writeFile refuses to replace it
+// (readFile does it for the files it reads; the resource resolver for the files urls name).
+void noteInputFile(int fd);
+
 }  // namespace iface

@@ -1,5 +1,7 @@
 #include "iface/base/resolver.h"
 
+#include "iface/base/file_io.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -265,6 +267,7 @@ Result<std::string> FileResolver::read(const ResourceRef& ref) {
     ::close(fd);
     return notRegular(st.st_mode);
   }
+  noteInputFile(fd);  // never replaced by this run's outputs (writeFile)
   std::string data;
   if (S_ISREG(st.st_mode)) {
     if (static_cast<std::uintmax_t>(st.st_size) > ref.max_bytes) {
