@@ -70,6 +70,16 @@ async function main() {
       vertexColors: m.vertexColors,
     });
     o.material = lam;
+    // glTF vertex colours are linear (glTF 2.0 3.9.2); this page lights in the VRML97 display
+    // values, as iface render does, so they go back through the sRGB transfer function
+    // (IEC 61966-2-1), like the material colours above. Alpha, if any, stays as it is.
+    const col = o.geometry.getAttribute('color');
+    if (col && !col.normalized) {
+      const toSrgb = (c) => (c <= 0.0031308 ? 12.92 * c : 1.055 * Math.pow(c, 1 / 2.4) - 0.055);
+      for (let i = 0; i < col.count; ++i)
+        for (let k = 0; k < Math.min(3, col.itemSize); ++k) col.array[i * col.itemSize + k] = toSrgb(col.array[i * col.itemSize + k]);
+      col.needsUpdate = true;
+    }
     if (o.morphTargetDictionary) {
       morphs.push({ mesh: o, index: scene.ble.map((n) => (n in o.morphTargetDictionary ? o.morphTargetDictionary[n] : -1)) });
     }
