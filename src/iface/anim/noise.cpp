@@ -16,6 +16,10 @@ double noiseOffset(std::uint64_t seed) {
 }
 
 double perlinNoise1(double x, std::uint64_t seed) {
+  // From 2^52 on a double has no fraction: every x is a lattice point, where the noise is 0, and
+  // the lattice index would no longer fit in an int64. NaN is 0 too (never a NaN weight).
+  constexpr double kNoFraction = 4503599627370496.0;  // 2^52, unitless (curve phase)
+  if (!(std::fabs(x) < kNoFraction)) return 0.0;
   double fl = std::floor(x);
   auto i = static_cast<std::int64_t>(fl);
   double f = x - fl;
