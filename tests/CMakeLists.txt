@@ -16,15 +16,21 @@ target_compile_definitions(iface_test_support PUBLIC
 # iface_add_gtest(NAME SOURCES ... DEPS ... LABELS L): one GoogleTest executable; each test case
 # becomes a ctest test carrying the label (scripts/test selects "parser|rig" for the sanitizer run).
 function(iface_add_gtest name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;LOCK" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} iface_test_support GTest::gtest_main iface_warnings)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
   # One label per executable (gtest_discover_tests does not pass lists through PROPERTIES).
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-    PROPERTIES LABELS ${ARG_LABELS} TIMEOUT ${ARG_TIMEOUT})
+  # LOCK NAME: the cases never run in parallel with others holding the same lock (shared files).
+  if(ARG_LOCK)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+      PROPERTIES LABELS ${ARG_LABELS} TIMEOUT ${ARG_TIMEOUT} RESOURCE_LOCK ${ARG_LOCK})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+      PROPERTIES LABELS ${ARG_LABELS} TIMEOUT ${ARG_TIMEOUT})
+  endif()
 endfunction()
 
 add_subdirectory(unit)

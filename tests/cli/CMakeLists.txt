@@ -12,7 +12,7 @@ add_dependencies(anim_cli_test iface)
 # Lip sync on recordings made at test time by espeak-ng and sox (separate programs).
 iface_add_gtest(lipsync_test
   SOURCES lipsync_test.cpp
-  DEPS iface_base nlohmann_json::nlohmann_json LABELS speech TIMEOUT 120)
+  DEPS iface_base nlohmann_json::nlohmann_json LABELS speech TIMEOUT 120 LOCK lipsync_material)
 add_dependencies(lipsync_test iface)
 # `iface refine` on the sample head: counts, expressions through the subdivision, render and bake.
 iface_add_gtest(refine_cli_test

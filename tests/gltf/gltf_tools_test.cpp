@@ -236,7 +236,8 @@ TEST(GltfTools, JaneBakesWithTheDemoScript) {
   auto info = test::run(iface() + " rig info " + dir + "/jane.rig --json");
   ASSERT_EQ(info.status, 0) << info.err;
   std::size_t moved_meshes = 0;
-  for (const auto& e : json::parse(info.out)["expressions"]) moved_meshes += e["meshes"].size();
+  const json rig_info = json::parse(info.out);
+  for (const auto& e : rig_info["expressions"]) moved_meshes += e["meshes"].size();
   ASSERT_GT(moved_meshes, 0u);
   std::string actions;
   for (const auto& e : fs::directory_iterator(src + "/samples/anim"))
