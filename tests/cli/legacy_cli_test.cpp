@@ -232,7 +232,9 @@ TEST_F(Batch, TreeReportResumeAndBadFiles) {
 
 TEST_F(Batch, KilledRunResumes) {
   IFACE_REQUIRE_SHARED();
-  Tree t = makeTree(dir_ + "/in", 150, 0);
+  // Large enough that the stop lands mid-run on an idle machine too (a tree converted in
+  // well under a second was sometimes done before the first 30 reports were seen).
+  Tree t = makeTree(dir_ + "/in", 300, 0);
   std::string out = dir_ + "/out";
   fs::create_directories(out);
   // Run in its own process group, stopped hard once part of the tree is done.
@@ -246,13 +248,13 @@ TEST_F(Batch, KilledRunResumes) {
   }
   setpgid(pid, pid);
   auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (readReport(dir_ + "/killed.jsonl").size() < 30 && std::chrono::steady_clock::now() < deadline)
+  while (readReport(dir_ + "/killed.jsonl").size() < 20 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   kill(-pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
   std::size_t done_before = readReport(dir_ + "/killed.jsonl").size();
-  ASSERT_GE(done_before, 30u);
+  ASSERT_GE(done_before, 20u);
   ASSERT_LT(done_before, t.files.size()) << "the run finished before it could be stopped";
   auto resumed = test::run(iface() + " convert " + t.root + " -o " + out + " -j 2");
   EXPECT_EQ(resumed.status, 0) << resumed.err;
