@@ -74,22 +74,6 @@ void printGltfReport(const GltfReport& r, const std::string& out, const std::str
 
 namespace {
 
-std::string jsonText(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += static_cast<char>(c);
-    }
-  }
-  return o + "\"";
-}
 
 // The summary a batch run reads back from each file's conversion (--result-json).
 void writeResult(const std::string& path, bool ok, const DiagnosticSink& parse, const DiagnosticSink& exporter,
@@ -100,9 +84,9 @@ void writeResult(const std::string& path, bool ok, const DiagnosticSink& parse, 
   for (const DiagnosticSink* s : {&parse, &exporter})
     for (const Diagnostic& d : s->diagnostics())
       if (d.severity == Severity::kError && first_error.empty()) first_error = formatDiagnostic(d);
-  std::string j = "{\"status\": " + jsonText(ok ? "ok" : "failed") + ", \"warnings\": " + std::to_string(warnings) +
+  std::string j = "{\"status\": " + jsonString(ok ? "ok" : "failed") + ", \"warnings\": " + std::to_string(warnings) +
                   ", \"output_bytes\": " + std::to_string(bytes);
-  if (!first_error.empty()) j += ", \"error\": " + jsonText(first_error);
+  if (!first_error.empty()) j += ", \"error\": " + jsonString(first_error);
   j += ", \"dropped\": [";
   if (scene) {
     bool first = true;
@@ -110,10 +94,10 @@ void writeResult(const std::string& path, bool ok, const DiagnosticSink& parse, 
       static const char* kKinds[] = {"node", "field", "value", "route", "statement"};
       j += first ? "" : ", ";
       first = false;
-      j += "{\"kind\": " + jsonText(kKinds[static_cast<int>(d.kind)]) + ", \"name\": " + jsonText(d.name) +
-           ", \"file\": " + jsonText(fileName(d.loc.file)) + ", \"line\": " + std::to_string(d.loc.line) +
+      j += "{\"kind\": " + jsonString(kKinds[static_cast<int>(d.kind)]) + ", \"name\": " + jsonString(d.name) +
+           ", \"file\": " + jsonString(fileName(d.loc.file)) + ", \"line\": " + std::to_string(d.loc.line) +
            ", \"col\": " + std::to_string(d.loc.col);
-      if (!d.extension.empty()) j += ", \"extension\": " + jsonText(d.extension);
+      if (!d.extension.empty()) j += ", \"extension\": " + jsonString(d.extension);
       j += "}";
     }
   }

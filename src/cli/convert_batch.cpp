@@ -39,22 +39,6 @@ bool isVrmlName(const std::string& name, std::string& stem) {
   return false;
 }
 
-std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += static_cast<char>(c);
-    }
-  }
-  return o + "\"";
-}
 
 std::string selfExe() {
   std::error_code ec;
@@ -77,6 +61,23 @@ struct Running {
 };
 
 }  // namespace
+
+std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      o += buf;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  return o + "\"";
+}
 
 std::size_t shardOf(const std::string& rel_output, std::size_t shards) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64-bit offset basis

@@ -35,6 +35,10 @@ std::vector<BatchFile> collectBatchFiles(const std::vector<std::string>& inputs,
 std::size_t shardOf(const std::string& rel_output, std::size_t shards);
 
 // Runs the batch; returns the exit status (1 when any file failed).
+// A JSON string literal of `s` (quotes, backslashes and control characters escaped): the
+// conversion reports, one file's and the batch's.
+std::string jsonString(const std::string& s);
+
 int runConvertBatch(const BatchOptions& o);
 
 }  // namespace iface::cli
