@@ -102,8 +102,8 @@ class Builder {
   bool keep_corner_map = false;  // rig exports need TriMesh::corner_vertex
   bool share_meshes = false;     // equal meshes and materials become one (scene conversion; not rig exports)
   std::size_t fallback_bytes = 0;  // meshopt: the size of the uncompressed fallback buffer
-  // meshopt: the EXT_meshopt_compression object of each re-encoded view (tinygltf does not write
-  // bufferView extensions, so finish() adds them to the JSON).
+  // meshopt: the EXT_meshopt_compression object of each re-encoded view (tinygltf's BufferView
+  // has no extensions member; writeModelJson writes them).
   struct MeshoptView {
     int view;
     std::size_t byte_offset, byte_length, byte_stride, count;
@@ -168,6 +168,10 @@ void setBounds(tinygltf::Accessor& a, std::size_t comps, std::size_t values, Val
     a.maxValues[i % comps] = std::max(a.maxValues[i % comps], v);
   }
 }
+
+// The model's glTF JSON, compact, with buffer 0 standing for `data` (its URI `data_uri` when not
+// empty: a .gltf) and the meshopt views' extensions. Defined in json_out.cpp.
+std::string writeModelJson(const Builder& b, const std::vector<unsigned char>& data, const std::string& data_uri);
 
 // Re-encodes the finished model's buffer views with meshoptimizer (EXT_meshopt_compression) and
 // quantizes attributes (KHR_mesh_quantization). Defined in meshopt.cpp.

@@ -503,9 +503,11 @@ int Builder::exportShape(const Node* shape) {
     // nodes), unless an animation moves the geometry (a rig export, which adds morph targets to
     // its meshes, shares none).
     bool shareable = share_meshes;
+    // The geometry's property nodes (a Box or Sphere has none).
+    auto part = [g](std::string_view f) { return g->findField(f) >= 0 ? g->child(f) : nullptr; };
     for (const AnimTrack& tr : tracks)
-      if (tr.target && (tr.target == g || tr.target == g->child("coord") || tr.target == g->child("normal") ||
-                        tr.target == g->child("color") || tr.target == g->child("texCoord")))
+      if (tr.target && (tr.target == g || tr.target == part("coord") || tr.target == part("normal") ||
+                        tr.target == part("color") || tr.target == part("texCoord")))
         shareable = false;
     std::uint64_t key = 0;
     if (shareable) {
@@ -862,11 +864,11 @@ struct Utf8Fixer {
 
 }  // namespace
 
-// tinygltf writes the JSON; the container is written here. tinygltf takes a buffer's byteLength
-// from its data and writes no bufferView extensions, so the binary data is kept out of it (no
-// copies of large meshes) and the JSON is completed afterwards: buffer 0's size (and, for .gltf,
-// its data URI), and for meshopt the fallback buffer and each view's EXT_meshopt_compression.
-// A .glb is a 12-byte header, the JSON chunk (padded with spaces) and the BIN chunk (zeros).
+// The JSON is written from the model by writeModelJson (json_out.cpp), which also writes what
+// tinygltf's model has no place for: buffer 0's size (and, for .gltf, its data URI), and for
+// meshopt the fallback buffer and each view's EXT_meshopt_compression. The binary data stays out
+// of the model (no copies of large meshes). A .glb is a 12-byte header, the JSON chunk (padded
+// with spaces) and the BIN chunk (padded with zeros), glTF 2.0 section 4.4.
 bool Builder::finish(std::string& out) {
   model.asset.version = "2.0";
   model.asset.generator = kGenerator;
@@ -888,50 +890,17 @@ bool Builder::finish(std::string& out) {
   if (utf8.fixed)
     sink.warning({}, "glTF: " + std::to_string(utf8.fixed) + " name(s) or text(s) were not UTF-8 (the first: '" +
                          utf8.first + "'); their other bytes were read as Latin-1");
-  tinygltf::TinyGLTF io;
-  std::ostringstream os;
-  try {
-    if (!io.WriteGltfSceneToStream(&model, os, /*prettyPrint=*/false, /*writeBinary=*/false)) {
-      sink.error({}, "glTF: writing failed");
+  if (!opts.binary) {
+    // A .gltf is for people to read: the same JSON, indented.
+    std::string uri = data.empty() ? std::string() : "data:application/octet-stream;base64," + base64(data);
+    nlohmann::json j = nlohmann::json::parse(writeModelJson(*this, data, uri), nullptr, false);
+    if (j.is_discarded()) {
+      sink.error({}, "glTF: the JSON written is not valid");
       return false;
     }
-  } catch (const std::exception& e) {  // nlohmann::json inside tinygltf; no exception leaves the exporter
-    sink.error({}, std::string("glTF: writing failed: ") + e.what());
-    return false;
-  }
-  nlohmann::json j = nlohmann::json::parse(os.str(), nullptr, false);
-  if (j.is_discarded()) {
-    sink.error({}, "glTF: the JSON written is not valid");
-    return false;
-  }
-  // KHR_animation_pointer channels target no node.
-  if (j.contains("animations"))
-    for (auto& a : j["animations"])
-      for (auto& c : a["channels"])
-        if (c["target"].value("path", "") == "pointer") c["target"].erase("node");
-  if (!data.empty()) {
-    auto& b0 = j["buffers"][0];
-    b0 = nlohmann::json::object();
-    b0["byteLength"] = data.size();
-    if (!opts.binary) b0["uri"] = "data:application/octet-stream;base64," + base64(data);
-  }
-  if (opts.meshopt) {
-    auto& buffers = j["buffers"];
-    auto& fb = buffers[buffers.size() - 1];  // appended by meshoptCompress after the BIN buffer
-    fb = nlohmann::json::object();
-    fb["byteLength"] = fallback_bytes;
-    fb["extensions"]["EXT_meshopt_compression"]["fallback"] = true;
-    for (const MeshoptView& v : meshopt_views) {
-      nlohmann::json ext = {{"buffer", 0},           {"byteOffset", v.byte_offset}, {"byteLength", v.byte_length},
-                            {"byteStride", v.byte_stride}, {"count", v.count},     {"mode", v.mode}};
-      if (!v.filter.empty()) ext["filter"] = v.filter;
-      j["bufferViews"][static_cast<std::size_t>(v.view)]["extensions"]["EXT_meshopt_compression"] = ext;
-    }
-  }
-  if (!opts.binary) {
     out = j.dump(2);
   } else {
-    std::string json = j.dump();
+    std::string json = writeModelJson(*this, data, {});
     while (json.size() % 4) json += ' ';
     std::size_t bin_len = (data.size() + 3) / 4 * 4;
     std::size_t total = 12 + 8 + json.size() + (data.empty() ? 0 : 8 + bin_len);

@@ -408,6 +408,52 @@ TEST(Gltf, LightsAndViewpoints) {
     }
 }
 
+
+// The JSON is written by the exporter itself (json_out.cpp): strings that need escapes and
+// numbers that need every digit read back exactly, in a .glb and in a .gltf.
+TEST(Gltf, JsonTextAndNumbersReadBackExactly) {
+  const std::string vrml =
+      "WorldInfo { title \"say \\\"hi\\\" \\\\ back\tslash\" info [ \"line one\nline two\" ] }\n"
+      "DEF Moved Transform { translation 0.1 -1e-7 123456.7 rotation 0 0 1 0.3\n"
+      "  children Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] } coordIndex [0 1 2] } } }\n";
+  GltfOptions text;
+  text.binary = false;
+  for (bool binary : {true, false}) {
+    tinygltf::Model model;
+    if (binary) {
+      model = convert(vrml).model;
+    } else {
+      auto p = test::parse("#VRML V2.0 utf8\n" + vrml);
+      std::string bytes;
+      DiagnosticSink sink;
+      ASSERT_TRUE(sceneToGltf(*p.scene, text, bytes, nullptr, sink)) << sink.formatAll();
+      tinygltf::TinyGLTF io;
+      std::string err, warn;
+      ASSERT_TRUE(io.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), ""))
+          << err;
+      ASSERT_EQ(model.buffers.size(), 1u);
+      EXPECT_GT(model.buffers[0].data.size(), 0u) << "the .gltf carries its buffer as a data URI";
+    }
+    SCOPED_TRACE(binary ? ".glb" : ".gltf");
+    ASSERT_TRUE(model.asset.extras.IsObject());
+    EXPECT_EQ(model.asset.extras.Get("title").Get<std::string>(), "say \"hi\" \\ back\tslash");
+    ASSERT_TRUE(model.asset.extras.Get("info").IsArray());
+    EXPECT_EQ(model.asset.extras.Get("info").Get(0).Get<std::string>(), "line one\nline two");
+    const tinygltf::Node* moved = nullptr;
+    for (const auto& n : model.nodes)
+      if (n.name == "Moved") moved = &n;
+    ASSERT_NE(moved, nullptr);
+    ASSERT_EQ(moved->translation.size(), 3u);
+    // The file's numbers are single precision (clause 5.4, SFFloat); each must come back as the
+    // very double the float is, not a rounding of it.
+    EXPECT_EQ(moved->translation[0], static_cast<double>(0.1f));
+    EXPECT_EQ(moved->translation[1], static_cast<double>(-1e-7f));
+    EXPECT_EQ(moved->translation[2], static_cast<double>(123456.7f));
+    ASSERT_EQ(moved->rotation.size(), 4u);
+    EXPECT_NEAR(moved->rotation[2], std::sin(0.15), 1e-7);
+    EXPECT_NEAR(moved->rotation[3], std::cos(0.15), 1e-7);
+  }
+}
 // ---------------------------------------------------------------- VRML animation in (clause 6.50, 4.6.8)
 
 const tinygltf::AnimationChannel& channelFor(const tinygltf::Animation& a, const std::string& path) {
