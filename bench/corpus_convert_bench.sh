@@ -28,14 +28,15 @@ mapfile -t files < <(find "$shared/corpus" -name '*.wrl' -printf '%s\t%p\n' | so
 have_blender=0
 command -v blender >/dev/null 2>&1 && have_blender=1
 
-# cpu_wall OUT_VAR COMMAND...: runs COMMAND once; sets OUT_VAR to "cpu wall" seconds.
+# cpu_wall OUT_VAR COMMAND...: runs COMMAND once; sets OUT_VAR to "cpu wall" seconds (to the
+# microsecond: bench/rusage.py).
 cpu_wall() {
   local var="$1"
   shift
-  /usr/bin/time -f "%U %S %e" -o "$tmp/time" "$@" >/dev/null 2>"$tmp/err" || { tail -3 "$tmp/err" >&2; return 1; }
-  local u s e
-  read -r u s e < "$tmp/time"
-  printf -v "$var" '%s %s' "$(echo "$u + $s" | bc -l)" "$e"
+  python3 "$root/bench/rusage.py" "$tmp/time" "$@" 2>"$tmp/err" || { tail -3 "$tmp/err" >&2; return 1; }
+  local c e
+  read -r c e < "$tmp/time"
+  printf -v "$var" '%s %s' "$c" "$e"
 }
 min() { if (( $(echo "$1 < $2" | bc -l) )); then echo "$1"; else echo "$2"; fi; }
 
@@ -72,7 +73,7 @@ for f in "${files[@]}"; do
     [ "$tool" = blender ] && [ "$have_blender" = 0 ] && continue
     label=$tool
     [ "$tool" = gltfpack ] && label="gltfpack -cc (of plain)"
-    printf '  %-24s cpu %7.3f s  wall %7.3f s  %9d bytes\n' "$label" "${cpu[$f,$tool]}" "${wall[$f,$tool]}" "$(size "$out")"
+    printf '  %-24s cpu %8.4f s  wall %8.4f s  %9d bytes\n' "$label" "${cpu[$f,$tool]}" "${wall[$f,$tool]}" "$(size "$out")"
   done
   printf '  --meshopt size / gltfpack -cc: %.3f (target <= 1.2)\n' \
     "$(echo "$(size "$tmp/$n-meshopt.glb") / $(size "$tmp/$n-gltfpack.glb")" | bc -l)"

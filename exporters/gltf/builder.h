@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "exporters/gltf/byte_buffer.h"
 #include "exporters/gltf/gltf.h"
 #include "iface/bake/reduce.h"
 #include "iface/geom/mesh.h"
@@ -88,7 +89,7 @@ class Builder {
   DiagnosticSink& sink;
   GltfReport* report;
   tinygltf::Model model;
-  std::vector<unsigned char> bin;
+  ByteBuffer bin;  // the BIN chunk: every view's bytes
   std::vector<ShapeRecord> shapes;
   std::map<const Node*, TransformRecord> transforms;
   std::map<const Node*, int> mesh_of_shape;
@@ -169,9 +170,9 @@ void setBounds(tinygltf::Accessor& a, std::size_t comps, std::size_t values, Val
   }
 }
 
-// The model's glTF JSON, compact, with buffer 0 standing for `data` (its URI `data_uri` when not
-// empty: a .gltf) and the meshopt views' extensions. Defined in json_out.cpp.
-std::string writeModelJson(const Builder& b, const std::vector<unsigned char>& data, const std::string& data_uri);
+// The model's glTF JSON, compact, with buffer 0 standing for the BIN chunk of `bin_bytes` bytes
+// (its URI `data_uri` when not empty: a .gltf) and the meshopt views' extensions. Defined in json_out.cpp.
+std::string writeModelJson(const Builder& b, std::size_t bin_bytes, const std::string& data_uri);
 
 // Re-encodes the finished model's buffer views with meshoptimizer (EXT_meshopt_compression) and
 // quantizes attributes (KHR_mesh_quantization). Defined in meshopt.cpp.

@@ -437,7 +437,7 @@ void light(JsonOut& o, const tinygltf::Light& l) {
 
 }  // namespace
 
-std::string writeModelJson(const Builder& b, const std::vector<unsigned char>& data, const std::string& data_uri) {
+std::string writeModelJson(const Builder& b, std::size_t bin_bytes, const std::string& data_uri) {
   const tinygltf::Model& m = b.model;
   std::string s;
   // About what the members take (measured on the corpus's largest files: 60-150 bytes per
@@ -602,8 +602,8 @@ std::string writeModelJson(const Builder& b, const std::vector<unsigned char>& d
         o.member("fallback", true);
         o.endObject();
         o.endObject();
-      } else if (i == 0 && !data.empty()) {
-        o.member("byteLength", data.size());
+      } else if (i == 0 && bin_bytes) {
+        o.member("byteLength", bin_bytes);
         if (!data_uri.empty()) o.member("uri", data_uri);
       } else {
         o.member("byteLength", buf.data.size());

@@ -172,34 +172,72 @@ std::size_t mergeStaticMeshes(Builder& b) {
   for (const auto& [key, g] : groups) joined += g.pieces.size();
   if (joined < 2) return 0;
 
-  // The joined primitives, one mesh in world space under a node at the scene's root.
+  // The joined primitives, one mesh in world space under a node at the scene's root, written
+  // straight into the buffer: room for every group's streams and indices is reserved at once and
+  // each piece is copied to its place (no intermediate streams, no buffer that regrows).
+  auto primitiveOf = [&](const Piece& piece) -> const tinygltf::Primitive& {
+    return model.meshes[static_cast<std::size_t>(piece.prim_mesh)].primitives[static_cast<std::size_t>(piece.prim)];
+  };
+  auto countOf = [&](const tinygltf::Primitive& p) {
+    return model.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count;
+  };
+  auto indexCountOf = [&](const tinygltf::Primitive& p) {
+    return p.indices >= 0 ? model.accessors[static_cast<std::size_t>(p.indices)].count : countOf(p);
+  };
+  std::size_t added = 0;
+  for (const auto& [key, g] : groups) {
+    const tinygltf::Primitive& first = primitiveOf(g.pieces[0]);
+    for (const auto& [name, ai] : first.attributes) added += g.vertices * elementBytes(model.accessors[static_cast<std::size_t>(ai)]) + 4;
+    std::size_t idx = 0;
+    for (const Piece& piece : g.pieces) idx += indexCountOf(primitiveOf(piece));
+    added += idx * (g.vertices > 65535 ? 4 : 2) + 4;
+  }
+  b.bin.reserve(b.bin.size() + added);
+  // A view of `bytes` bytes at the buffer's end, to be filled in.
+  auto newView = [&](std::size_t bytes, int target, std::size_t stride) {
+    int view = b.addView(nullptr, 0, target, stride);
+    b.model.bufferViews[static_cast<std::size_t>(view)].byteLength = bytes;
+    b.bin.resize(b.bin.size() + bytes);
+    return view;
+  };
   tinygltf::Mesh merged;
   merged.name = "merged";
   for (const auto& [key, g] : groups) {
-    const tinygltf::Primitive& first = model.meshes[static_cast<std::size_t>(g.pieces[0].prim_mesh)]
-                                           .primitives[static_cast<std::size_t>(g.pieces[0].prim)];
+    const tinygltf::Primitive& first = primitiveOf(g.pieces[0]);
     tinygltf::Primitive out;
     out.material = first.material;
     out.mode = first.mode;
-    std::map<std::string, std::vector<unsigned char>> streams;
-    std::vector<std::uint32_t> indices;
+    // One view per attribute, in the order of the first piece's attributes (all pieces of a group
+    // have the same layout).
+    std::map<std::string, std::size_t> at;  // attribute -> next byte in its view
+    for (const auto& [name, ai] : first.attributes) {
+      const tinygltf::Accessor& like = model.accessors[static_cast<std::size_t>(ai)];
+      const std::size_t size = elementBytes(like);
+      int view = newView(g.vertices * size, TINYGLTF_TARGET_ARRAY_BUFFER, size);
+      at[name] = b.model.bufferViews[static_cast<std::size_t>(view)].byteOffset;
+      out.attributes[name] = b.addAccessor(view, like.componentType, g.vertices, like.type, {}, {}, like.normalized);
+    }
+    std::size_t index_count = 0;
+    for (const Piece& piece : g.pieces) index_count += indexCountOf(primitiveOf(piece));
+    const bool wide = g.vertices > 65535;
+    const int iview = newView(index_count * (wide ? 4 : 2), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, 0);
+    std::size_t index_at = b.model.bufferViews[static_cast<std::size_t>(iview)].byteOffset;
     std::size_t base = 0;
     for (const Piece& piece : g.pieces) {
-      const tinygltf::Primitive& p =
-          model.meshes[static_cast<std::size_t>(piece.prim_mesh)].primitives[static_cast<std::size_t>(piece.prim)];
-      const std::size_t count = model.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count;
+      const tinygltf::Primitive& p = primitiveOf(piece);
+      const std::size_t count = countOf(p);
       double det = 1;
       const std::array<double, 9> nm = normalMatrix(piece.world, det);
       for (const auto& [name, ai] : p.attributes) {
         const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(ai)];
-        const unsigned char* d = accessorBytes(b, a);
-        std::vector<unsigned char>& s = streams[name];
-        const std::size_t size = elementBytes(a), at = s.size();
-        s.insert(s.end(), d, d + count * size);
+        const std::size_t size = elementBytes(a);
+        unsigned char* s = b.bin.data() + at[name];
+        at[name] += count * size;
+        std::memcpy(s, accessorBytes(b, a), count * size);
         if (name != "POSITION" && name != "NORMAL") continue;
         for (std::size_t v = 0; v < count; ++v) {
           float x[3];
-          std::memcpy(x, &s[at + v * 12], 12);
+          std::memcpy(x, s + v * 12, 12);
           double y[3];
           for (int row = 0; row < 3; ++row) {
             const std::size_t r = static_cast<std::size_t>(row);
@@ -213,7 +251,7 @@ std::size_t mergeStaticMeshes(Builder& b) {
               for (double& c : y) c /= len;
           }
           for (int k = 0; k < 3; ++k) x[k] = static_cast<float>(y[k]);
-          std::memcpy(&s[at + v * 12], x, 12);
+          std::memcpy(s + v * 12, x, 12);
         }
       }
       // Indices, offset; a mirroring transform reverses each triangle so that it keeps facing out.
@@ -226,35 +264,31 @@ std::size_t mergeStaticMeshes(Builder& b) {
       }
       if (det < 0 && p.mode == TINYGLTF_MODE_TRIANGLES)
         for (std::size_t i = 0; i + 2 < own.size(); i += 3) std::swap(own[i + 1], own[i + 2]);
-      for (std::uint32_t i : own) indices.push_back(static_cast<std::uint32_t>(base) + i);
+      for (std::uint32_t i : own) {
+        const auto v = static_cast<std::uint32_t>(base) + i;
+        if (wide) {
+          std::memcpy(b.bin.data() + index_at, &v, 4);
+          index_at += 4;
+        } else {
+          const auto v16 = static_cast<std::uint16_t>(v);
+          std::memcpy(b.bin.data() + index_at, &v16, 2);
+          index_at += 2;
+        }
+      }
       base += count;
     }
-    for (auto& [name, s] : streams) {
-      const tinygltf::Accessor& like =
-          model.accessors[static_cast<std::size_t>(first.attributes.at(name))];
-      int view = b.addView(s.data(), s.size(), TINYGLTF_TARGET_ARRAY_BUFFER, elementBytes(like));
-      int acc = b.addAccessor(view, like.componentType, base, like.type, {}, {}, like.normalized);
-      if (name == "POSITION")  // glTF requires POSITION's bounds
-        setBounds(b.model.accessors[static_cast<std::size_t>(acc)], 3, base * 3, [&bytes = s](std::size_t i) {
-          float v;
-          std::memcpy(&v, &bytes[4 * i], 4);
-          return static_cast<double>(v);
-        });
-      out.attributes[name] = acc;
+    // glTF requires POSITION's bounds.
+    if (auto pos = out.attributes.find("POSITION"); pos != out.attributes.end()) {
+      tinygltf::Accessor& pa = b.model.accessors[static_cast<std::size_t>(pos->second)];
+      const unsigned char* bytes = accessorBytes(b, pa);
+      setBounds(pa, 3, base * 3, [bytes](std::size_t i) {
+        float v;
+        std::memcpy(&v, bytes + 4 * i, 4);
+        return static_cast<double>(v);
+      });
     }
-    const bool wide = base > 65535;
-    std::vector<unsigned char> ib(indices.size() * (wide ? 4 : 2));
-    for (std::size_t i = 0; i < indices.size(); ++i) {
-      if (wide) {
-        std::memcpy(&ib[4 * i], &indices[i], 4);
-      } else {
-        auto v = static_cast<std::uint16_t>(indices[i]);
-        std::memcpy(&ib[2 * i], &v, 2);
-      }
-    }
-    int iview = b.addView(ib.data(), ib.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, 0);
     out.indices = b.addAccessor(iview, wide ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                indices.size(), TINYGLTF_TYPE_SCALAR, {}, {}, false);
+                                index_count, TINYGLTF_TYPE_SCALAR, {}, {}, false);
     merged.primitives.push_back(std::move(out));
   }
   model.meshes.push_back(std::move(merged));
@@ -369,34 +403,55 @@ void compactModel(Builder& b) {
     }
   model.accessors = std::move(accessors);
 
-  // Views those accessors and the images use, their bytes copied into a new buffer in order.
-  std::vector<int> view_map(model.bufferViews.size(), -1);
-  std::vector<tinygltf::BufferView> views;
-  std::vector<unsigned char> bin;
-  auto useView = [&](int& v) {
-    if (v < 0) return;
-    auto u = static_cast<std::size_t>(v);
-    if (view_map[u] < 0) {
-      tinygltf::BufferView nv = model.bufferViews[u];
-      while (bin.size() % 4) bin.push_back(0);
-      nv.byteOffset = bin.size();
-      bin.insert(bin.end(), b.bin.begin() + static_cast<std::ptrdiff_t>(model.bufferViews[u].byteOffset),
-                 b.bin.begin() + static_cast<std::ptrdiff_t>(model.bufferViews[u].byteOffset + model.bufferViews[u].byteLength));
-      view_map[u] = static_cast<int>(views.size());
-      views.push_back(nv);
-    }
-    v = view_map[u];
+  // Views those accessors and the images use, packed in the buffer in place, in the order of
+  // their bytes: each moves down, never up, so no view's bytes are overwritten before they move
+  // (views never overlap: each was appended). No second buffer: this runs on the largest files.
+  std::vector<bool> used(model.bufferViews.size(), false);
+  auto mark = [&](int v) {
+    if (v >= 0 && static_cast<std::size_t>(v) < used.size()) used[static_cast<std::size_t>(v)] = true;
   };
-  for (auto& a : model.accessors) {
-    useView(a.bufferView);
+  for (const auto& a : model.accessors) {
+    mark(a.bufferView);
     if (a.sparse.isSparse) {
-      useView(a.sparse.indices.bufferView);
-      useView(a.sparse.values.bufferView);
+      mark(a.sparse.indices.bufferView);
+      mark(a.sparse.values.bufferView);
     }
   }
-  for (auto& img : model.images) useView(img.bufferView);
+  for (const auto& img : model.images) mark(img.bufferView);
+  std::vector<int> order;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (used[v]) order.push_back(static_cast<int>(v));
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+    return model.bufferViews[static_cast<std::size_t>(x)].byteOffset < model.bufferViews[static_cast<std::size_t>(y)].byteOffset;
+  });
+  std::vector<int> view_map(model.bufferViews.size(), -1);
+  std::vector<tinygltf::BufferView> views;
+  views.reserve(order.size());
+  std::size_t at = 0;
+  for (int v : order) {
+    tinygltf::BufferView nv = std::move(model.bufferViews[static_cast<std::size_t>(v)]);
+    // 4-byte aligned (glTF 2.0 section 3.6.2.4), as every view's old offset is (addView).
+    const std::size_t to = std::min((at + 3) / 4 * 4, static_cast<std::size_t>(nv.byteOffset));
+    while (at < to) b.bin[at++] = 0;
+    if (nv.byteLength) std::memmove(b.bin.data() + at, b.bin.data() + nv.byteOffset, nv.byteLength);
+    nv.byteOffset = at;
+    at += nv.byteLength;
+    view_map[static_cast<std::size_t>(v)] = static_cast<int>(views.size());
+    views.push_back(std::move(nv));
+  }
+  b.bin.resize(at);
+  auto remap = [&](int& v) {
+    if (v >= 0 && static_cast<std::size_t>(v) < view_map.size()) v = view_map[static_cast<std::size_t>(v)];
+  };
+  for (auto& a : model.accessors) {
+    remap(a.bufferView);
+    if (a.sparse.isSparse) {
+      remap(a.sparse.indices.bufferView);
+      remap(a.sparse.values.bufferView);
+    }
+  }
+  for (auto& img : model.images) remap(img.bufferView);
   model.bufferViews = std::move(views);
-  b.bin = std::move(bin);
 }
 
 }  // namespace iface::gltf_detail

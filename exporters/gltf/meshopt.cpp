@@ -272,11 +272,11 @@ bool meshoptCompress(Builder& b, DiagnosticSink& sink) {
   };
 
   // Each accessor with its own dense view is re-encoded; everything else is copied as it is.
-  std::vector<unsigned char> out;
+  ByteBuffer out;
   std::size_t fallback = 0;
   std::vector<bool> view_done(model.bufferViews.size(), false);
   std::vector<tinygltf::BufferView> views = model.bufferViews;
-  auto align = [](std::vector<unsigned char>& v) {
+  auto align = [](ByteBuffer& v) {
     while (v.size() % 4) v.push_back(0);
   };
   for (std::size_t ai = 0; ai < model.accessors.size(); ++ai) {
@@ -490,7 +490,7 @@ bool meshoptCompress(Builder& b, DiagnosticSink& sink) {
     fallback += e.raw.size();
     b.meshopt_views.push_back({static_cast<int>(vi), out.size(), e.data.size(), e.stride, e.count, e.mode,
                                e.filter ? e.filter : ""});
-    out.insert(out.end(), e.data.begin(), e.data.end());
+    out.append(e.data.data(), e.data.size());
     view_done[vi] = true;
   }
   // Views that were not re-encoded (images, sparse parts) keep their bytes in buffer 0.
@@ -499,8 +499,7 @@ bool meshoptCompress(Builder& b, DiagnosticSink& sink) {
     align(out);
     const tinygltf::BufferView& src = model.bufferViews[vi];
     views[vi].byteOffset = out.size();
-    out.insert(out.end(), b.bin.begin() + static_cast<std::ptrdiff_t>(src.byteOffset),
-               b.bin.begin() + static_cast<std::ptrdiff_t>(src.byteOffset + src.byteLength));
+    out.append(b.bin.data() + src.byteOffset, src.byteLength);
   }
   model.bufferViews = views;
   b.bin = std::move(out);

@@ -49,9 +49,8 @@ int Builder::addView(const void* data, std::size_t bytes, int target, std::size_
   v.byteLength = bytes;
   v.target = target;
   v.byteStride = stride;
-  const auto* p = static_cast<const unsigned char*>(data);
-  bin.insert(bin.end(), p, p + bytes);
-  model.bufferViews.push_back(v);
+  bin.append(data, bytes);
+  model.bufferViews.push_back(std::move(v));
   return static_cast<int>(model.bufferViews.size() - 1);
 }
 
@@ -65,7 +64,7 @@ int Builder::addAccessor(int view, int component_type, std::size_t count, int ty
   a.minValues = std::move(min);
   a.maxValues = std::move(max);
   a.normalized = normalized;
-  model.accessors.push_back(a);
+  model.accessors.push_back(std::move(a));
   return static_cast<int>(model.accessors.size() - 1);
 }
 
@@ -432,13 +431,26 @@ bool Builder::addPoints(tinygltf::Primitive& prim, const Node& g) {
 }
 
 namespace {
-// A hash of what a triangle mesh's primitive holds (FNV-1a over its arrays, 64 bits), to find
-// meshes written twice; equal keys are compared in full before sharing.
+// A hash of what a triangle mesh's primitive holds, to find meshes written twice; equal keys are
+// compared in full before sharing, so the hash need only spread well. Eight bytes at a time (a
+// multiply-xorshift mix per word): hashing byte by byte was 6 % of a many-shape conversion.
 std::uint64_t meshKey(const TriMesh& m, bool textured, int material) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t bytes) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
+  auto word = [&h](std::uint64_t w) {
+    h = (h ^ w) * 0xff51afd7ed558ccdull;
+    h ^= h >> 32;
+  };
+  auto mix = [&word](const void* data, std::size_t bytes) {
     const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    std::size_t i = 0;
+    for (; i + 8 <= bytes; i += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, p + i, 8);
+      word(w);
+    }
+    std::uint64_t tail = 0;
+    if (bytes > i) std::memcpy(&tail, p + i, bytes - i);
+    word(tail ^ (static_cast<std::uint64_t>(bytes) << 56));
   };
   mix(m.positions.data(), m.positions.size() * sizeof(Vec3));
   mix(m.normals.data(), m.normals.size() * sizeof(Vec3));
@@ -533,8 +545,8 @@ int Builder::exportShape(const Node* shape) {
   if (prim.material < 0) prim.material = exportMaterial(app, has_colors, double_sided, unlit);
   tinygltf::Mesh mesh;
   mesh.name = !g->def_name.empty() ? g->def_name : shape->def_name;
-  mesh.primitives.push_back(prim);
-  model.meshes.push_back(mesh);
+  mesh.primitives.push_back(std::move(prim));
+  model.meshes.push_back(std::move(mesh));
   rec.mesh = static_cast<int>(model.meshes.size() - 1);
   mesh_of_shape[shape] = rec.mesh;
   shape_of_mesh[rec.mesh] = shapes.size();
@@ -588,7 +600,7 @@ int Builder::exportLight(const Node* n) {
   useExtension("KHR_lights_punctual");
   if (t == "DirectionalLight")
     sink.note(n->loc, "DirectionalLight lights only its siblings in VRML; a glTF light lights the whole scene");
-  model.nodes.push_back(node);
+  model.nodes.push_back(std::move(node));
   return static_cast<int>(model.nodes.size() - 1);
 }
 
@@ -606,7 +618,7 @@ int Builder::exportViewpoint(const Node* n) {
   node.translation = dvec(vec3Of(n->value("position")));
   Quat q = rotationOf(n->value("orientation"));
   if (!isIdentity(q)) node.rotation = dquat(q);
-  model.nodes.push_back(node);
+  model.nodes.push_back(std::move(node));
   return static_cast<int>(model.nodes.size() - 1);
 }
 
@@ -632,8 +644,8 @@ int Builder::exportTransform(const Node* n, int depth) {
     if (!(tt == Vec3{})) outer.translation = dvec(tt);
     if (!isIdentity(r)) outer.rotation = dquat(r);
     if (!(s == Vec3{1, 1, 1})) outer.scale = dvec(s);
-    outer.children = kids;
-    model.nodes.push_back(outer);
+    outer.children = std::move(kids);
+    model.nodes.push_back(std::move(outer));
     rec.outer = static_cast<int>(model.nodes.size() - 1);
   } else {
     tinygltf::Node inner, middle;
@@ -643,17 +655,17 @@ int Builder::exportTransform(const Node* n, int depth) {
     Vec3 it = -so_inv.rotate(rec.center);
     if (!(it == Vec3{})) inner.translation = dvec(it);
     inner.children = kids;
-    model.nodes.push_back(inner);
+    model.nodes.push_back(std::move(inner));
     rec.inner = static_cast<int>(model.nodes.size() - 1);
     middle.name = nodeName(n) + "_scale";
     middle.scale = dvec(s);
     middle.children = {rec.inner};
-    model.nodes.push_back(middle);
+    model.nodes.push_back(std::move(middle));
     rec.middle = static_cast<int>(model.nodes.size() - 1);
     outer.translation = dvec(t + rec.center);
     outer.rotation = dquat(r * rec.scale_orientation);
     outer.children = {rec.middle};
-    model.nodes.push_back(outer);
+    model.nodes.push_back(std::move(outer));
     rec.outer = static_cast<int>(model.nodes.size() - 1);
   }
   transforms[n] = rec;
@@ -689,7 +701,7 @@ int Builder::exportNode(const Node* n, int depth) {
     tinygltf::Node node;
     node.name = nodeName(n);
     node.mesh = mesh;
-    model.nodes.push_back(node);
+    model.nodes.push_back(std::move(node));
     int idx = static_cast<int>(model.nodes.size() - 1);
     // The record of the mesh, by index (a scan of every shape per instance was quadratic).
     auto rec = shape_of_mesh.find(mesh);
@@ -727,7 +739,7 @@ int Builder::exportNode(const Node* n, int depth) {
       if (t == "Anchor") sink.warning(n->loc, "Anchor: its link is not carried into glTF (its children are)");
     }
     node.children = kids;
-    model.nodes.push_back(node);
+    model.nodes.push_back(std::move(node));
     return static_cast<int>(model.nodes.size() - 1);
   }
   if (t == "DirectionalLight" || t == "PointLight" || t == "SpotLight") return exportLight(n);
@@ -754,7 +766,7 @@ int Builder::exportNode(const Node* n, int depth) {
     }
     base_dir = saved_base;
     node.children = kids;
-    model.nodes.push_back(node);
+    model.nodes.push_back(std::move(node));
     return static_cast<int>(model.nodes.size() - 1);
   }
   // TimeSensors and interpolators whose animation is converted are carried as animations.
@@ -766,6 +778,27 @@ int Builder::exportNode(const Node* n, int depth) {
 }
 
 void Builder::exportScene(const Scene& s) {
+  // Room for the glTF objects at once, from the file's node counts: a many-shape file makes tens
+  // of thousands of accessors (416 bytes each in tinygltf), and vectors grown by doubling spent a
+  // third of such a conversion having the system zero the pages of each larger copy. A USE makes
+  // more nodes than this counts; those few grow the vectors as usual.
+  {
+    std::size_t shape_nodes = 0, group_nodes = 0;
+    for (const Node& n : s.allNodes()) {
+      if (!n.type) continue;
+      const std::string& t = n.type->name;
+      if (t == "Shape") ++shape_nodes;
+      else if (t == "Transform" || t == "Group" || t == "Anchor" || t == "Billboard" || t == "Collision" || t == "Switch" ||
+               t == "LOD" || t == "Inline")
+        ++group_nodes;
+    }
+    // Per shape: one mesh, and at most five accessors and views (positions, normals, texture
+    // coordinates, colours, indices); most have three.
+    model.meshes.reserve(model.meshes.size() + shape_nodes);
+    model.nodes.reserve(model.nodes.size() + shape_nodes + group_nodes + 1);
+    model.accessors.reserve(model.accessors.size() + 3 * shape_nodes);
+    model.bufferViews.reserve(model.bufferViews.size() + 3 * shape_nodes);
+  }
   base_dir = fs::path(fileName(s.file)).has_parent_path() ? fs::path(fileName(s.file)).parent_path().string() : ".";
   tinygltf::Scene scene;
   scene.name = fs::path(fileName(s.file)).stem().string();
@@ -790,7 +823,7 @@ void Builder::exportScene(const Scene& s) {
 
 namespace {
 
-std::string base64(const std::vector<unsigned char>& d) {
+std::string base64(const ByteBuffer& d) {
   static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((d.size() + 2) / 3 * 4);
@@ -882,8 +915,7 @@ bool Builder::finish(std::string& out) {
     }
   }
   if (opts.meshopt && !meshoptCompress(*this, sink)) return false;
-  std::vector<unsigned char> data = std::move(bin);
-  bin.clear();
+  ByteBuffer data = std::move(bin);
   if (!data.empty()) model.buffers.insert(model.buffers.begin(), tinygltf::Buffer{});
   Utf8Fixer utf8;
   utf8.fix(model);
@@ -893,14 +925,14 @@ bool Builder::finish(std::string& out) {
   if (!opts.binary) {
     // A .gltf is for people to read: the same JSON, indented.
     std::string uri = data.empty() ? std::string() : "data:application/octet-stream;base64," + base64(data);
-    nlohmann::json j = nlohmann::json::parse(writeModelJson(*this, data, uri), nullptr, false);
+    nlohmann::json j = nlohmann::json::parse(writeModelJson(*this, data.size(), uri), nullptr, false);
     if (j.is_discarded()) {
       sink.error({}, "glTF: the JSON written is not valid");
       return false;
     }
     out = j.dump(2);
   } else {
-    std::string json = writeModelJson(*this, data, {});
+    std::string json = writeModelJson(*this, data.size(), {});
     while (json.size() % 4) json += ' ';
     std::size_t bin_len = (data.size() + 3) / 4 * 4;
     std::size_t total = 12 + 8 + json.size() + (data.empty() ? 0 : 8 + bin_len);
@@ -1019,6 +1051,9 @@ bool sceneToGltf(const Scene& scene, const GltfOptions& opts, std::string& out, 
                                 " is not carried into glTF (events do not exist there)");
         if (report) ++report->not_carried["ROUTE"];
       }
+  // The meshes as built were needed to find equal ones and to make morph targets; their bytes are
+  // in the buffer now, and the memory goes to what finish() makes.
+  for (auto& rec : b.shapes) rec.tri = TriMesh{};
   return b.finish(out);
 }
 

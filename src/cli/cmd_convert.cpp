@@ -210,6 +210,12 @@ int runConvert(int argc, char** argv) {
   printGltfReport(report, args.get("--output"), "convert");
   if (std::string d = droppedSummary(scene->dropped); !d.empty()) std::fprintf(stderr, "iface convert: %s\n", d.c_str());
   writeResult(result, true, psink, sink, scene.get(), bytes.size());
+  // The process ends here: its memory goes back to the system at once, and freeing a large
+  // scene node by node first was 3 % of a conversion. (Batch conversion runs each file in a
+  // child process of its own.) Sanitizer builds free it, so that leak checks stay meaningful.
+#if !defined(__SANITIZE_ADDRESS__)
+  (void)scene.release();
+#endif
   return kExitOk;
 }
 

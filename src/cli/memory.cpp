@@ -1,9 +1,25 @@
-// Large allocations of the `iface` command on transparent huge pages. Converting a big mesh
-// touches tens of megabytes of fresh memory, and on virtual machines each 4 KiB page fault costs
-// microseconds: an 11 MB VRML file spent half its conversion time faulting pages in. Blocks of
-// 1 MiB and more are mapped 2 MiB-aligned and marked MADV_HUGEPAGE (512 times fewer faults);
-// everything else goes to malloc. Every block carries a 16-byte header saying which it is.
-// Not used in sanitizer builds, whose allocators must see every block.
+// Memory of the `iface` command on transparent huge pages, reused instead of returned.
+//
+// Why: converting a big scene touches tens of megabytes of fresh memory, and on virtual machines
+// each 4 KiB page fault costs microseconds. Measured on the corpus's largest file (7.7 MB, 863
+// shapes; bench/corpus_convert_bench.sh): with glibc's defaults a conversion took 12,700 page
+// faults and 185 ms of CPU; with only its large blocks on huge pages, 5,450 faults and 115 ms;
+// with the whole heap on huge pages and freed blocks kept for reuse, about 450 faults and 72 ms.
+//
+// How, with glibc's own allocator:
+// - Blocks up to kHeapLimit come from the heap (M_MMAP_THRESHOLD): a block freed there is reused
+//   by the next allocation instead of being unmapped and faulted in again, as a growing vector's
+//   old storage is; the heap's top is returned to the system only past kTrimThreshold.
+// - The heap is marked MADV_HUGEPAGE as it grows (glibc's tunable glibc.malloc.hugetlb=1 does the
+//   same, but only from the environment): operator new looks at the break after each malloc,
+//   which costs a load (sbrk(0) reads a variable), and advises what is new. The heap grows in
+//   steps of at least kTopPad so that whole 2 MiB pages fit in each step.
+// - Blocks beyond kHeapLimit are mapped 2 MiB-aligned and marked MADV_HUGEPAGE, and unmapped when
+//   freed (a mesh that big is rarely freed and made again).
+// Every operator-new block carries a 16-byte header saying where it came from. Not used in
+// sanitizer builds, whose allocators must see every block.
+#include <cstddef>  // defines __GLIBC__ on glibc systems, tested below
+
 #if !defined(__SANITIZE_ADDRESS__) && !defined(IFACE_NO_HUGE_ALLOC)
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
@@ -12,10 +28,13 @@
 #endif
 #endif
 
-#if !defined(__SANITIZE_ADDRESS__) && !defined(IFACE_NO_HUGE_ALLOC) && defined(__linux__)
+#if !defined(__SANITIZE_ADDRESS__) && !defined(IFACE_NO_HUGE_ALLOC) && defined(__linux__) && defined(__GLIBC__)
 
+#include <malloc.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -23,9 +42,12 @@
 
 namespace {
 
-constexpr std::size_t kHeader = 16;                  // keeps the 16-byte alignment of operator new
-constexpr std::size_t kHugeThreshold = 1u << 20;     // Unit: bytes (1 MiB)
-constexpr std::size_t kHugePage = 2u << 20;          // Unit: bytes (2 MiB, x86-64 THP size)
+constexpr std::size_t kHeader = 16;                   // keeps the 16-byte alignment of operator new
+constexpr std::size_t kHugePage = 2u << 20;           // Unit: bytes (2 MiB, the x86-64 THP size)
+constexpr std::size_t kHeapLimit = 32u << 20;         // Unit: bytes; glibc's largest M_MMAP_THRESHOLD
+constexpr std::size_t kTrimThreshold = 256u << 20;    // Unit: bytes of free heap top kept
+constexpr std::size_t kTopPad = 16u << 20;            // Unit: bytes the heap grows by at least
+constexpr std::size_t kFirstHeap = 30u << 20;         // Unit: bytes of heap made at start (virtual)
 
 struct Header {
   std::size_t mapped;  // 0: from malloc; else the bytes mapped at `base`
@@ -33,8 +55,43 @@ struct Header {
 };
 static_assert(sizeof(Header) == kHeader);
 
+std::atomic<std::uintptr_t> g_advised{0};  // the heap is advised up to this address
+
+// Marks the part of the heap grown since the last call MADV_HUGEPAGE. The heap is one mapping
+// that grows at its end; the kernel joins the advised pieces into one region again.
+void adviseHeap() {
+  const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  std::uintptr_t from = g_advised.load(std::memory_order_relaxed);
+  if (top <= from) return;
+  // Threads that race here advise a range twice, which is harmless.
+  g_advised.store(top, std::memory_order_relaxed);
+  if (from == 0) from = top - 1;
+  from &= ~static_cast<std::uintptr_t>(getpagesize() - 1);
+  madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);
+}
+
+// Runs before main: the settings above, and the heap grown once by kFirstHeap, advised, and left
+// free. The advice must come before the pages are touched: a 2 MiB range with one small page in
+// it stays in small pages, and malloc writes a header just past each block it carves from a grown
+// heap, before operator new can advise the growth. So the heap is grown here, untouched, and later
+// growth comes in steps of kTopPad, of which only the 2 MiB that holds that header is lost.
+struct HeapSettings {
+  HeapSettings() {
+    mallopt(M_MMAP_THRESHOLD, static_cast<int>(kHeapLimit));
+    mallopt(M_TRIM_THRESHOLD, static_cast<int>(kTrimThreshold));
+    mallopt(M_TOP_PAD, static_cast<int>(kTopPad));
+    const auto begin = reinterpret_cast<std::uintptr_t>(sbrk(0));
+    if (void* p = std::malloc(kFirstHeap)) {
+      g_advised.store(begin, std::memory_order_relaxed);
+      adviseHeap();
+      std::free(p);
+    }
+  }
+};
+const HeapSettings g_heap_settings;
+
 void* allocate(std::size_t n) {
-  if (n >= kHugeThreshold) {
+  if (n > kHeapLimit - kHeader) {
     std::size_t size = (n + kHeader + kHugePage - 1) / kHugePage * kHugePage;
     std::size_t span = size + kHugePage;  // room to align the start to a huge page
     void* raw = mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
@@ -50,6 +107,7 @@ void* allocate(std::size_t n) {
   }
   void* p = std::malloc(n + kHeader);
   if (!p) return nullptr;
+  adviseHeap();
   auto* h = static_cast<Header*>(p);
   h->mapped = 0;
   h->base = p;

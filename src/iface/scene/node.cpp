@@ -1,10 +1,10 @@
 #include "iface/scene/node.h"
 
+#include <cstdint>
 #include <cstdio>
 #include <mutex>
 #include <set>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "iface/scene/builtin_table.h"
 #include "iface/scene/field_key.h"
@@ -321,13 +321,47 @@ ProtoDecl* Scene::newProto() {
 Route* Scene::newRoute() { return &routes_.emplace_back(); }
 
 namespace {
-void visitNode(Node* n, bool with_protos, std::unordered_set<const Node*>& seen,
+// The nodes a walk has seen: open addressing on the pointer, no allocation per node (a
+// std::unordered_set allocated one per insert, and the walks run over every node of a scene
+// several times per conversion).
+class NodeSet {
+ public:
+  // True when `n` was not in the set.
+  bool insert(const Node* n) {
+    if (2 * (count_ + 1) > table_.size()) grow();
+    std::size_t i = slot(n);
+    while (table_[i]) {
+      if (table_[i] == n) return false;
+      i = (i + 1) & (table_.size() - 1);
+    }
+    table_[i] = n;
+    ++count_;
+    return true;
+  }
+
+ private:
+  std::size_t slot(const Node* n) const {
+    auto h = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(n)) * 0x9e3779b97f4a7c15ull;
+    return static_cast<std::size_t>(h >> 32) & (table_.size() - 1);
+  }
+  void grow() {
+    std::vector<const Node*> old = std::move(table_);
+    table_.assign(old.empty() ? 1024 : 2 * old.size(), nullptr);
+    count_ = 0;
+    for (const Node* n : old)
+      if (n) insert(n);
+  }
+  std::vector<const Node*> table_;
+  std::size_t count_ = 0;
+};
+
+void visitNode(Node* n, bool with_protos, NodeSet& seen,
                const std::function<void(Node*)>& f);
 
-void visitScope(const Scope& s, bool with_protos, std::unordered_set<const Node*>& seen,
+void visitScope(const Scope& s, bool with_protos, NodeSet& seen,
                 const std::function<void(Node*)>& f);
 
-void visitProto(const ProtoDecl* p, bool with_protos, std::unordered_set<const Node*>& seen,
+void visitProto(const ProtoDecl* p, bool with_protos, NodeSet& seen,
                 const std::function<void(Node*)>& f) {
   if (!with_protos || p->is_extern) return;
   for (const FieldDecl& d : p->type.fields)
@@ -337,11 +371,11 @@ void visitProto(const ProtoDecl* p, bool with_protos, std::unordered_set<const N
   visitScope(p->body, with_protos, seen, f);
 }
 
-void visitNode(Node* n, bool with_protos, std::unordered_set<const Node*>& seen,
+void visitNode(Node* n, bool with_protos, NodeSet& seen,
                const std::function<void(Node*)>& f) {
   // An explicit stack would avoid deep recursion, but parse depth is already capped (parser
   // limits), so recursion depth here is bounded by the same limit.
-  if (!seen.insert(n).second) return;
+  if (!seen.insert(n)) return;
   f(n);
   std::size_t next_inner = 0;
   for (std::size_t i = 0; i <= n->entries.size(); ++i) {
@@ -358,7 +392,7 @@ void visitNode(Node* n, bool with_protos, std::unordered_set<const Node*>& seen,
   }
 }
 
-void visitScope(const Scope& s, bool with_protos, std::unordered_set<const Node*>& seen,
+void visitScope(const Scope& s, bool with_protos, NodeSet& seen,
                 const std::function<void(Node*)>& f) {
   for (const Statement& st : s.statements) {
     if (st.kind == Statement::Kind::kNode) visitNode(st.node, with_protos, seen, f);
@@ -368,7 +402,7 @@ void visitScope(const Scope& s, bool with_protos, std::unordered_set<const Node*
 }  // namespace
 
 void forEachNode(const Scope& scope, bool with_protos, const std::function<void(Node*)>& f) {
-  std::unordered_set<const Node*> seen;
+  NodeSet seen;
   visitScope(scope, with_protos, seen, f);
 }
 
