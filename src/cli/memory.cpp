@@ -4,7 +4,7 @@
 // each 4 KiB page fault costs microseconds. Measured on the corpus's largest file (7.7 MB, 863
 // shapes; bench/corpus_convert_bench.sh): with glibc's defaults a conversion took 12,700 page
 // faults and 185 ms of CPU; with only its large blocks on huge pages, 5,450 faults and 115 ms;
-// with the whole heap on huge pages and freed blocks kept for reuse, about 450 faults and 72 ms.
+// with the whole heap on huge pages and freed blocks kept for reuse, about 700 faults and 66-76 ms.
 //
 // How, with glibc's own allocator:
 // - Blocks up to kHeapLimit come from the heap (M_MMAP_THRESHOLD): a block freed there is reused
@@ -16,10 +16,10 @@
 //   steps of at least kTopPad so that whole 2 MiB pages fit in each step.
 // - Blocks beyond kHeapLimit are mapped 2 MiB-aligned and marked MADV_HUGEPAGE, and unmapped when
 //   freed (a mesh that big is rarely freed and made again).
-// - Once the heap is past kLeanAfter the scene is a large one, and peak memory matters more than
-//   reuse: blocks from kLeanLimit on are mapped (and returned when freed) from then on. Without
-//   this, a 128 MB grid rendered in a peak of 541 MB instead of the 494 MB it took with every
-//   block of 1 MiB and more mapped (bench/render_bench.sh); with it, 491 MB.
+// - Once a block beyond kHeapLimit is asked for, the scene is a large one and peak memory matters
+//   more than reuse: blocks from kLeanLimit on are mapped (and returned when freed) from then on.
+//   Without this, a 128 MB grid rendered in a peak of 541 MB instead of the 494 MB it took with
+//   every block of 1 MiB and more mapped (bench/render_bench.sh).
 // Every operator-new block carries a 16-byte header saying where it came from. Not used in
 // sanitizer builds, whose allocators must see every block.
 #include <cstddef>  // defines __GLIBC__ on glibc systems, tested below
@@ -51,7 +51,6 @@ constexpr std::size_t kHugePage = 2u << 20;           // Unit: bytes (2 MiB, the
 constexpr std::size_t kHeapLimit = 32u << 20;         // Unit: bytes; glibc's largest M_MMAP_THRESHOLD
 constexpr std::size_t kTrimThreshold = 256u << 20;    // Unit: bytes of free heap top kept
 constexpr std::size_t kTopPad = 16u << 20;            // Unit: bytes the heap grows by at least
-constexpr std::size_t kLeanAfter = 48u << 20;         // Unit: bytes of heap; then blocks are mapped
 constexpr std::size_t kLeanLimit = 1u << 20;          // Unit: bytes; mapped from here on once lean
 constexpr std::size_t kFirstHeap = 30u << 20;         // Unit: bytes of heap made at start (virtual)
 
@@ -61,9 +60,8 @@ struct Header {
 };
 static_assert(sizeof(Header) == kHeader);
 
-std::atomic<std::uintptr_t> g_advised{0};
+std::atomic<std::uintptr_t> g_advised{0};      // the heap is advised up to this address
 std::atomic<std::size_t> g_limit{kHeapLimit};  // larger blocks are mapped by operator new
-std::uintptr_t g_base = 0;                     // where the heap began  // the heap is advised up to this address
 
 // Marks the part of the heap grown since the last call MADV_HUGEPAGE. The heap is one mapping
 // that grows at its end; the kernel joins the advised pieces into one region again.
@@ -76,12 +74,15 @@ void adviseHeap() {
   if (from == 0) from = top - 1;
   from &= ~static_cast<std::uintptr_t>(getpagesize() - 1);
   madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);
-  // A heap past kLeanAfter holds a large scene: from then on blocks of 1 MiB and more are mapped
-  // and returned when freed, as peak memory matters more than their reuse.
-  if (g_base && top - g_base > kLeanAfter && g_limit.load(std::memory_order_relaxed) > kLeanLimit) {
-    g_limit.store(kLeanLimit, std::memory_order_relaxed);
-    mallopt(M_MMAP_THRESHOLD, static_cast<int>(kLeanLimit));
-  }
+}
+
+// A block beyond kHeapLimit means a large scene (the text of a file that size, or its mesh): from
+// then on blocks of kLeanLimit and more are mapped too, and returned when freed, as peak memory
+// matters more than their reuse.
+void becomeLean() {
+  if (g_limit.load(std::memory_order_relaxed) <= kLeanLimit) return;
+  g_limit.store(kLeanLimit, std::memory_order_relaxed);
+  mallopt(M_MMAP_THRESHOLD, static_cast<int>(kLeanLimit));
 }
 
 // Runs before main: the settings above, and the heap grown once by kFirstHeap, advised, and left
@@ -95,7 +96,6 @@ struct HeapSettings {
     mallopt(M_TRIM_THRESHOLD, static_cast<int>(kTrimThreshold));
     mallopt(M_TOP_PAD, static_cast<int>(kTopPad));
     const auto begin = reinterpret_cast<std::uintptr_t>(sbrk(0));
-    g_base = begin;
     if (void* p = std::malloc(kFirstHeap)) {
       g_advised.store(begin, std::memory_order_relaxed);
       adviseHeap();
@@ -107,6 +107,7 @@ const HeapSettings g_heap_settings;
 
 void* allocate(std::size_t n) {
   if (n > g_limit.load(std::memory_order_relaxed) - kHeader) {
+    if (n > kHeapLimit - kHeader) becomeLean();
     std::size_t size = (n + kHeader + kHugePage - 1) / kHugePage * kHugePage;
     std::size_t span = size + kHugePage;  // room to align the start to a huge page
     void* raw = mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
