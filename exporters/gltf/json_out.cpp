@@ -10,10 +10,10 @@
 // model; the keys come in the specification's order instead of sorted.
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <string_view>
 
 #include "exporters/gltf/builder.h"
+#include "iface/base/text.h"
 
 namespace iface::gltf_detail {
 
@@ -95,34 +95,9 @@ class JsonOut {
     s_ += c;
     comma_ = true;
   }
-  // RFC 8259 section 7: quotation mark, reverse solidus and the control characters are escaped;
-  // the rest is UTF-8 as it is (finish() has made every name valid UTF-8).
-  void string(std::string_view v) {
-    s_ += '"';
-    std::size_t run = 0;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      unsigned char c = static_cast<unsigned char>(v[i]);
-      if (c >= 0x20 && c != '"' && c != '\\') continue;
-      s_.append(v.data() + run, i - run);
-      run = i + 1;
-      switch (c) {
-        case '"': s_ += "\\\""; break;
-        case '\\': s_ += "\\\\"; break;
-        case '\n': s_ += "\\n"; break;
-        case '\r': s_ += "\\r"; break;
-        case '\t': s_ += "\\t"; break;
-        case '\b': s_ += "\\b"; break;
-        case '\f': s_ += "\\f"; break;
-        default: {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          s_ += buf;
-        }
-      }
-    }
-    s_.append(v.data() + run, v.size() - run);
-    s_ += '"';
-  }
+  // RFC 8259 section 7 (the project's one JSON string writer, text.h); every name is valid UTF-8
+  // by then (finish() fixes those that are not).
+  void string(std::string_view v) { appendJsonString(s_, v); }
 
   std::string& s_;
   bool comma_ = false;
@@ -435,6 +410,17 @@ void light(JsonOut& o, const tinygltf::Light& l) {
   o.endObject();
 }
 
+// A top-level list of the model ("nodes": [...]), left out when empty (the glTF 2.0 schema gives
+// the root's arrays minItems 1).
+template <class T, class Write>
+void list(JsonOut& o, std::string_view k, const std::vector<T>& v, Write write) {
+  if (v.empty()) return;
+  o.key(k);
+  o.beginArray();
+  for (const T& x : v) write(x);
+  o.endArray();
+}
+
 }  // namespace
 
 std::string writeModelJson(const Builder& b, std::size_t bin_bytes, const std::string& data_uri) {
@@ -462,89 +448,49 @@ std::string writeModelJson(const Builder& b, std::size_t bin_bytes, const std::s
   if (!m.extensionsRequired.empty()) o.array("extensionsRequired", m.extensionsRequired);
 
   if (m.defaultScene >= 0) o.member("scene", m.defaultScene);
-  if (!m.scenes.empty()) {
-    o.key("scenes");
-    o.beginArray();
-    for (const tinygltf::Scene& sc : m.scenes) {
-      o.beginObject();
-      if (!sc.name.empty()) o.member("name", sc.name);
-      if (!sc.nodes.empty()) o.array("nodes", sc.nodes);
-      extensions(o, sc.extensions);
-      extras(o, sc.extras);
-      o.endObject();
+  list(o, "scenes", m.scenes, [&](const tinygltf::Scene& sc) {
+    o.beginObject();
+    if (!sc.name.empty()) o.member("name", sc.name);
+    if (!sc.nodes.empty()) o.array("nodes", sc.nodes);
+    extensions(o, sc.extensions);
+    extras(o, sc.extras);
+    o.endObject();
+  });
+  list(o, "nodes", m.nodes, [&](const auto& n) { node(o, n); });
+  list(o, "meshes", m.meshes, [&](const auto& x) { mesh(o, x); });
+  list(o, "materials", m.materials, [&](const auto& x) { material(o, x); });
+  list(o, "textures", m.textures, [&](const tinygltf::Texture& t) {
+    o.beginObject();
+    if (!t.name.empty()) o.member("name", t.name);
+    if (t.sampler >= 0) o.member("sampler", t.sampler);
+    if (t.source >= 0) o.member("source", t.source);
+    extensions(o, t.extensions);
+    extras(o, t.extras);
+    o.endObject();
+  });
+  list(o, "images", m.images, [&](const tinygltf::Image& im) {
+    o.beginObject();
+    if (!im.name.empty()) o.member("name", im.name);
+    if (!im.uri.empty()) {
+      o.member("uri", im.uri);
+    } else {
+      o.member("bufferView", im.bufferView);
+      o.member("mimeType", im.mimeType);
     }
-    o.endArray();
-  }
-  if (!m.nodes.empty()) {
-    o.key("nodes");
-    o.beginArray();
-    for (const auto& n : m.nodes) node(o, n);
-    o.endArray();
-  }
-  if (!m.meshes.empty()) {
-    o.key("meshes");
-    o.beginArray();
-    for (const auto& x : m.meshes) mesh(o, x);
-    o.endArray();
-  }
-  if (!m.materials.empty()) {
-    o.key("materials");
-    o.beginArray();
-    for (const auto& x : m.materials) material(o, x);
-    o.endArray();
-  }
-  if (!m.textures.empty()) {
-    o.key("textures");
-    o.beginArray();
-    for (const tinygltf::Texture& t : m.textures) {
-      o.beginObject();
-      if (!t.name.empty()) o.member("name", t.name);
-      if (t.sampler >= 0) o.member("sampler", t.sampler);
-      if (t.source >= 0) o.member("source", t.source);
-      extensions(o, t.extensions);
-      extras(o, t.extras);
-      o.endObject();
-    }
-    o.endArray();
-  }
-  if (!m.images.empty()) {
-    o.key("images");
-    o.beginArray();
-    for (const tinygltf::Image& im : m.images) {
-      o.beginObject();
-      if (!im.name.empty()) o.member("name", im.name);
-      if (!im.uri.empty()) {
-        o.member("uri", im.uri);
-      } else {
-        o.member("bufferView", im.bufferView);
-        o.member("mimeType", im.mimeType);
-      }
-      extensions(o, im.extensions);
-      extras(o, im.extras);
-      o.endObject();
-    }
-    o.endArray();
-  }
-  if (!m.samplers.empty()) {
-    o.key("samplers");
-    o.beginArray();
-    for (const tinygltf::Sampler& x : m.samplers) {
-      o.beginObject();
-      if (x.magFilter != -1) o.member("magFilter", x.magFilter);
-      if (x.minFilter != -1) o.member("minFilter", x.minFilter);
-      o.member("wrapS", x.wrapS);
-      o.member("wrapT", x.wrapT);
-      extras(o, x.extras);
-      o.endObject();
-    }
-    o.endArray();
-  }
-  if (!m.accessors.empty()) {
-    o.key("accessors");
-    o.beginArray();
-    for (const auto& a : m.accessors) accessor(o, a);
-    o.endArray();
-  }
+    extensions(o, im.extensions);
+    extras(o, im.extras);
+    o.endObject();
+  });
+  list(o, "samplers", m.samplers, [&](const tinygltf::Sampler& x) {
+    o.beginObject();
+    if (x.magFilter != -1) o.member("magFilter", x.magFilter);
+    if (x.minFilter != -1) o.member("minFilter", x.minFilter);
+    o.member("wrapS", x.wrapS);
+    o.member("wrapT", x.wrapT);
+    extras(o, x.extras);
+    o.endObject();
+  });
+  list(o, "accessors", m.accessors, [&](const auto& a) { accessor(o, a); });
   if (!m.bufferViews.empty()) {
     // EXT_meshopt_compression's object of each re-encoded view (tinygltf's BufferView has no
     // extensions member, so meshoptCompress keeps them beside the model).
@@ -623,25 +569,15 @@ std::string writeModelJson(const Builder& b, std::size_t bin_bytes, const std::s
       if (!a.channels.empty()) animation(o, a);
     o.endArray();
   }
-  if (!m.cameras.empty()) {
-    o.key("cameras");
-    o.beginArray();
-    for (const auto& c : m.cameras) camera(o, c);
-    o.endArray();
-  }
-  if (!m.skins.empty()) {
-    o.key("skins");
-    o.beginArray();
-    for (const tinygltf::Skin& sk : m.skins) {
-      o.beginObject();
-      if (!sk.name.empty()) o.member("name", sk.name);
-      if (sk.inverseBindMatrices >= 0) o.member("inverseBindMatrices", sk.inverseBindMatrices);
-      o.array("joints", sk.joints);
-      if (sk.skeleton >= 0) o.member("skeleton", sk.skeleton);
-      o.endObject();
-    }
-    o.endArray();
-  }
+  list(o, "cameras", m.cameras, [&](const auto& c) { camera(o, c); });
+  list(o, "skins", m.skins, [&](const tinygltf::Skin& sk) {
+    o.beginObject();
+    if (!sk.name.empty()) o.member("name", sk.name);
+    if (sk.inverseBindMatrices >= 0) o.member("inverseBindMatrices", sk.inverseBindMatrices);
+    o.array("joints", sk.joints);
+    if (sk.skeleton >= 0) o.member("skeleton", sk.skeleton);
+    o.endObject();
+  });
   if (!m.extensions.empty() || !m.lights.empty()) {
     o.key("extensions");
     o.beginObject();

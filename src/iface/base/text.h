@@ -20,8 +20,8 @@ std::string formatDouble(double v);
 
 // Quotes a string for VRML97 (clause 5.9 SFString: '"' and '\' are escaped with '\').
 void appendQuoted(std::string& out, const std::string& s);
-// JSON string quoting (RFC 8259), for --json outputs.
-void appendJsonString(std::string& out, const std::string& s);
+// JSON string quoting (RFC 8259 section 7), for --json outputs and the glTF JSON.
+void appendJsonString(std::string& out, std::string_view s);
 
 // True when the bytes are well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most
 // U+10FFFF).
