@@ -13,15 +13,17 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # /usr/include/<triplet>/sphinxbase): an imported target would be rejected, so build one from the
 # directories that exist.
 pkg_check_modules(POCKETSPHINX REQUIRED pocketsphinx)
-add_library(iface_pocketsphinx INTERFACE)
+# Its headers only: the speech library loads the library itself at first use (recognize.cpp).
+add_library(iface_pocketsphinx_headers INTERFACE)
 foreach(_dir IN LISTS POCKETSPHINX_INCLUDE_DIRS)
   if(EXISTS "${_dir}")
-    target_include_directories(iface_pocketsphinx SYSTEM INTERFACE "${_dir}")
+    target_include_directories(iface_pocketsphinx_headers SYSTEM INTERFACE "${_dir}")
   endif()
 endforeach()
-target_link_directories(iface_pocketsphinx INTERFACE ${POCKETSPHINX_LIBRARY_DIRS})
-target_link_libraries(iface_pocketsphinx INTERFACE ${POCKETSPHINX_LIBRARIES})
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SNDFILE REQUIRED sndfile)
+# Its headers only, likewise (audio.cpp).
+add_library(iface_sndfile_headers INTERFACE)
+target_include_directories(iface_sndfile_headers SYSTEM INTERFACE ${SNDFILE_INCLUDE_DIRS})
 pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
 
 if(IFACE_WITH_GLTF)

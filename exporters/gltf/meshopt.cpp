@@ -59,6 +59,7 @@ namespace {
 constexpr int kExpBits = 16;       // deltas that do not fit the position grid, translations, scales
 constexpr int kOctBits = 8;        // normals (8-bit octahedral)
 constexpr int kQuatBits = 12;      // rotations
+constexpr unsigned kVertexCacheSize = 16;  // Unit: vertices (the FIFO cache the order is made for)
 // Normal deltas beyond [-1, 1] (an eyelid that closes turns its normals by up to 180 degrees):
 // floats whose mantissa keeps what a normalized byte would (8 bits of the largest component).
 constexpr int kNormalDeltaBits = 8;
@@ -110,8 +111,11 @@ bool exponential(Encoded& e, const tinygltf::Accessor& a, const float* f, int bi
 }
 
 // Vertex order for the codecs (meshoptimizer's vertex cache and fetch optimizers): each TRIANGLES
-// primitive's triangles reordered for the post-transform cache, then its vertices in the order the
-// triangles first use them, every attribute and morph target permuted alike. Index deltas become
+// primitive's triangles reordered for a FIFO post-transform cache, then its vertices in the order
+// the triangles first use them, every attribute and morph target permuted alike. The FIFO
+// optimizer rather than the default one: on the corpus's three largest files it took 7-30 ms
+// less, and the files came out 9 % smaller, 3 % and 2 % larger (921 -> 838, 396 -> 408 and
+// 415 -> 423 KB; bench/corpus_convert_bench.sh). Index deltas become
 // small and neighbouring vertices neighbours in each stream, which is what both codecs compress.
 // Vertices no triangle uses are dropped. A primitive that shares an accessor with another is left
 // as it is. Returns the primitives reordered.
@@ -150,7 +154,7 @@ std::size_t reorderVertices(Builder& b) {
       std::vector<std::uint32_t> idx = readIndices(b, ia);
       for (std::uint32_t i : idx) ok = ok && i < vertices;
       if (!ok || idx.size() % 3) continue;
-      meshopt_optimizeVertexCache(idx.data(), idx.data(), idx.size(), vertices);
+      meshopt_optimizeVertexCacheFifo(idx.data(), idx.data(), idx.size(), vertices, kVertexCacheSize);
       std::vector<unsigned> remap(vertices);
       std::size_t kept = meshopt_optimizeVertexFetchRemap(remap.data(), idx.data(), idx.size(), vertices);
       meshopt_remapIndexBuffer(idx.data(), idx.data(), idx.size(), remap.data());

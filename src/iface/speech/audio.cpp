@@ -9,14 +9,39 @@
 #include <memory>
 
 #include "iface/base/file_io.h"
+#include "iface/speech/dynlib.h"
 #include "iface/speech/speech.h"
 
 namespace iface::speech {
 
 namespace {
 
+// libsndfile is loaded when audio is first read or written (dynlib.h says why). The functions:
+#define IFACE_SNDFILE_FUNCTIONS(X)                                                                  \
+  X(sf_open) X(sf_open_virtual) X(sf_close) X(sf_command) X(sf_strerror) X(sf_error) X(sf_readf_float) \
+  X(sf_writef_float)
+
+struct SndfileApi {
+#define IFACE_SNDFILE_MEMBER(f) decltype(&::f) f = nullptr;
+  IFACE_SNDFILE_FUNCTIONS(IFACE_SNDFILE_MEMBER)
+#undef IFACE_SNDFILE_MEMBER
+  detail::DynamicLibrary lib{"libsndfile.so.1", "libsndfile1"};
+  SndfileApi() {
+#define IFACE_SNDFILE_LOOKUP(f) lib.find(f, #f);
+    IFACE_SNDFILE_FUNCTIONS(IFACE_SNDFILE_LOOKUP)
+#undef IFACE_SNDFILE_LOOKUP
+  }
+};
+
+// The functions; openAudio and writeWav check that they were all found before any other use.
+const SndfileApi& sndfile() {
+  static const SndfileApi api;
+  return api;
+}
+
+
 struct SndCloser {
-  void operator()(SNDFILE* f) const { sf_close(f); }
+  void operator()(SNDFILE* f) const { sndfile().sf_close(f); }
 };
 using SndPtr = std::unique_ptr<SNDFILE, SndCloser>;
 
@@ -50,8 +75,8 @@ std::string describeFormat(int format) {
   major.format = format & SF_FORMAT_TYPEMASK;
   sub.format = format & SF_FORMAT_SUBMASK;
   std::string out;
-  if (sf_command(nullptr, SFC_GET_FORMAT_INFO, &major, sizeof(major)) == 0 && major.name) out = major.name;
-  if (sf_command(nullptr, SFC_GET_FORMAT_INFO, &sub, sizeof(sub)) == 0 && sub.name) out += std::string(", ") + sub.name;
+  if (sndfile().sf_command(nullptr, SFC_GET_FORMAT_INFO, &major, sizeof(major)) == 0 && major.name) out = major.name;
+  if (sndfile().sf_command(nullptr, SFC_GET_FORMAT_INFO, &sub, sizeof(sub)) == 0 && sub.name) out += std::string(", ") + sub.name;
   return out;
 }
 
@@ -104,13 +129,14 @@ Result<std::unique_ptr<OpenAudio>> openAudio(const std::string& path, SF_INFO& i
   using R = Result<std::unique_ptr<OpenAudio>>;
   Result<std::string> bytes = readAudioBytes(path);
   if (!bytes) return R::failure(bytes.error());
+  if (!sndfile().lib.error().empty()) return R::failure(path + ": error: " + sndfile().lib.error());
   auto a = std::make_unique<OpenAudio>();
   a->bytes = std::move(*bytes);
   a->mem.bytes = &a->bytes;
   info = SF_INFO{};
-  SNDFILE* f = sf_open_virtual(&a->io, SFM_READ, &info, &a->mem);
+  SNDFILE* f = sndfile().sf_open_virtual(&a->io, SFM_READ, &info, &a->mem);
   if (!f)
-    return R::failure(path + ": error: not a readable audio file (" + sf_strerror(nullptr) +
+    return R::failure(path + ": error: not a readable audio file (" + sndfile().sf_strerror(nullptr) +
                       "); WAV, AIFF, FLAC and Ogg Vorbis are read");
   a->file.reset(f);
   if (info.channels < 1 || info.samplerate < 1000 || info.samplerate > 768000 || info.frames < 0)
@@ -131,7 +157,7 @@ Result<std::vector<float>> readMono(SNDFILE* f, const SF_INFO& info, const std::
   constexpr sf_count_t kBlock = 48000;
   std::vector<float> buf(static_cast<std::size_t>(kBlock) * static_cast<std::size_t>(info.channels));
   for (;;) {
-    sf_count_t n = sf_readf_float(f, buf.data(), kBlock);
+    sf_count_t n = sndfile().sf_readf_float(f, buf.data(), kBlock);
     if (n <= 0) break;
     for (sf_count_t i = 0; i < n; ++i) {
       float s = 0;
@@ -139,8 +165,8 @@ Result<std::vector<float>> readMono(SNDFILE* f, const SF_INFO& info, const std::
       mono.push_back(s / static_cast<float>(info.channels));
     }
   }
-  if (sf_error(f) != SF_ERR_NO_ERROR)
-    return Result<std::vector<float>>::failure(path + ": error: the audio data is corrupt (" + sf_strerror(f) + ")");
+  if (sndfile().sf_error(f) != SF_ERR_NO_ERROR)
+    return Result<std::vector<float>>::failure(path + ": error: the audio data is corrupt (" + sndfile().sf_strerror(f) + ")");
   if (mono.empty()) return Result<std::vector<float>>::failure(path + ": error: the audio file holds no samples");
   return mono;
 }
@@ -252,13 +278,14 @@ std::string writeWav(const std::string& path, const std::vector<float>& samples,
   info.samplerate = rate;
   info.channels = 1;
   info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  if (!sndfile().lib.error().empty()) return path + ": error: " + sndfile().lib.error();
   std::string tmp = path + ".tmp";
-  SNDFILE* f = sf_open(tmp.c_str(), SFM_WRITE, &info);
-  if (!f) return path + ": error: cannot write the audio file (" + sf_strerror(nullptr) + ")";
+  SNDFILE* f = sndfile().sf_open(tmp.c_str(), SFM_WRITE, &info);
+  if (!f) return path + ": error: cannot write the audio file (" + sndfile().sf_strerror(nullptr) + ")";
   // Clip instead of wrapping around when the mix exceeds full scale.
-  sf_command(f, SFC_SET_CLIPPING, nullptr, SF_TRUE);
-  sf_count_t n = sf_writef_float(f, samples.data(), static_cast<sf_count_t>(samples.size()));
-  sf_close(f);
+  sndfile().sf_command(f, SFC_SET_CLIPPING, nullptr, SF_TRUE);
+  sf_count_t n = sndfile().sf_writef_float(f, samples.data(), static_cast<sf_count_t>(samples.size()));
+  sndfile().sf_close(f);
   if (n != static_cast<sf_count_t>(samples.size()) || std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     return path + ": error: cannot write the audio file";

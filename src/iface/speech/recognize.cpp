@@ -15,16 +15,49 @@
 #include <cmath>
 #include <condition_variable>
 #include <memory>
+#include <string>
 #include <mutex>
 #include <thread>
 
 #include "iface/base/text.h"
+#include "iface/speech/dynlib.h"
 #include "iface/speech/speech.h"
 
 // sphinxbase's fsg_model.h, included after pocketsphinx.h (which brings the sphinxbase types).
 #include <fsg_model.h>
 
 namespace iface::speech {
+
+namespace {
+
+// PocketSphinx is loaded when speech is first recognized (dynlib.h says why). The functions used:
+#define IFACE_SPHINX_FUNCTIONS(X)                                                                   \
+  X(cmd_ln_init) X(cmd_ln_free_r) X(ps_args) X(ps_init) X(ps_free) X(ps_add_word) X(ps_start_utt)  \
+  X(ps_process_raw) X(ps_end_utt) X(ps_get_hyp) X(ps_seg_iter) X(ps_seg_next) X(ps_seg_frames)     \
+  X(ps_seg_word) X(ps_set_allphone_file) X(ps_set_search) X(ps_get_logmath) X(ps_set_fsg)          \
+  X(fsg_model_init) X(fsg_model_add_silence) X(fsg_model_word_add) X(fsg_model_trans_add)         \
+  X(fsg_model_free)
+
+struct SphinxApi {
+#define IFACE_SPHINX_MEMBER(f) decltype(&::f) f = nullptr;
+  IFACE_SPHINX_FUNCTIONS(IFACE_SPHINX_MEMBER)
+#undef IFACE_SPHINX_MEMBER
+  // The soname; sphinxbase, which holds the fsg_model functions, comes with it.
+  detail::DynamicLibrary lib{"libpocketsphinx.so.3", "libpocketsphinx3"};
+  SphinxApi() {
+#define IFACE_SPHINX_LOOKUP(f) lib.find(f, #f);
+    IFACE_SPHINX_FUNCTIONS(IFACE_SPHINX_LOOKUP)
+#undef IFACE_SPHINX_LOOKUP
+  }
+};
+
+// The functions; makeDecoder checks that they were all found before any other use.
+const SphinxApi& sphinx() {
+  static const SphinxApi api;
+  return api;
+}
+
+}  // namespace
 
 namespace {
 
@@ -46,7 +79,7 @@ constexpr const char* kPhoneLanguageWeight = "3.0";
 constexpr float kSilenceProb = 0.1f;
 
 struct DecoderFree {
-  void operator()(ps_decoder_t* d) const { ps_free(d); }
+  void operator()(ps_decoder_t* d) const { sphinx().ps_free(d); }
 };
 using Decoder = std::unique_ptr<ps_decoder_t, DecoderFree>;
 
@@ -55,21 +88,22 @@ const char* const kPhoneWords[] = {"AA", "AE", "AH", "AO", "AW", "AY", "B",  "CH
                                    "P",  "R",  "S",  "SH", "T",  "TH", "UH", "UW", "V",  "W",  "Y",  "Z",  "ZH"};
 
 Result<Decoder> makeDecoder(const RecognizerOptions& o) {
+  if (!sphinx().lib.error().empty()) return Result<Decoder>::failure(sphinx().lib.error());
   std::string hmm = o.model_dir + "/en-us";
   // -dither: the synthetic and digitally silent stretches of a recording give log(0) filter-bank
   // energies without it; a fixed seed keeps the results reproducible. -logfn: PocketSphinx logs
   // to stderr otherwise.
-  cmd_ln_t* config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-logfn", "/dev/null", "-dither",
+  cmd_ln_t* config = sphinx().cmd_ln_init(nullptr, sphinx().ps_args(), TRUE, "-hmm", hmm.c_str(), "-logfn", "/dev/null", "-dither",
                                  "yes", "-seed", "1", "-allphone_ci", "yes", "-lw", kPhoneLanguageWeight, "-bestpath",
                                  "no", nullptr);
   if (!config) return Result<Decoder>::failure("cannot configure the recognizer");
-  ps_decoder_t* ps = ps_init(config);
-  cmd_ln_free_r(config);
+  ps_decoder_t* ps = sphinx().ps_init(config);
+  sphinx().cmd_ln_free_r(config);
   if (!ps) return Result<Decoder>::failure(hmm + ": error: the recognizer cannot load its acoustic model");
   // The phonemes as one-phone words (the decoder starts with only the filler dictionary).
   // update = TRUE only for the last: the search structures are rebuilt once.
   const std::size_t n = std::size(kPhoneWords);
-  for (std::size_t i = 0; i < n; ++i) ps_add_word(ps, kPhoneWords[i], kPhoneWords[i], i + 1 == n ? TRUE : FALSE);
+  for (std::size_t i = 0; i < n; ++i) sphinx().ps_add_word(ps, kPhoneWords[i], kPhoneWords[i], i + 1 == n ? TRUE : FALSE);
   return Decoder(ps);
 }
 
@@ -113,17 +147,17 @@ class Ticker {
 bool decode(ps_decoder_t* ps, const std::vector<std::int16_t>& samples, std::size_t begin, std::size_t end,
             std::vector<Phone>& out) {
   if (end <= begin) return true;
-  if (ps_start_utt(ps) < 0) return false;
-  ps_process_raw(ps, samples.data() + begin, end - begin, FALSE, TRUE);
-  ps_end_utt(ps);
+  if (sphinx().ps_start_utt(ps) < 0) return false;
+  sphinx().ps_process_raw(ps, samples.data() + begin, end - begin, FALSE, TRUE);
+  sphinx().ps_end_utt(ps);
   std::int32_t score = 0;
-  const char* hyp = ps_get_hyp(ps, &score);
+  const char* hyp = sphinx().ps_get_hyp(ps, &score);
   if (!hyp) return false;
   double offset = static_cast<double>(begin) / kRecognizerRate;
-  for (ps_seg_t* seg = ps_seg_iter(ps); seg; seg = ps_seg_next(seg)) {
+  for (ps_seg_t* seg = sphinx().ps_seg_iter(ps); seg; seg = sphinx().ps_seg_next(seg)) {
     int sf = 0, ef = 0;
-    ps_seg_frames(seg, &sf, &ef);
-    std::string w = ps_seg_word(seg);
+    sphinx().ps_seg_frames(seg, &sf, &ef);
+    std::string w = sphinx().ps_seg_word(seg);
     std::string p = isPhone(w) && w != "SIL" ? w : "SIL";  // <sil>, <s>, </s>, [NOISE], +SPN+ ... are rest
     Phone ph{p, offset + sf / kFrameRate, offset + (ef + 1) / kFrameRate, -1};
     if (!out.empty() && out.back().phone == "SIL" && p == "SIL") {
@@ -199,7 +233,7 @@ Result<Transcription> recognizePhonemes(const Audio& audio, const RecognizerOpti
   Result<Decoder> ps = makeDecoder(o);
   if (!ps) return Result<Transcription>::failure(ps.error());
   std::string lm = o.model_dir + "/en-us-phone.lm.bin";
-  if (ps_set_allphone_file(ps->get(), "phones", lm.c_str()) < 0 || ps_set_search(ps->get(), "phones") < 0)
+  if (sphinx().ps_set_allphone_file(ps->get(), "phones", lm.c_str()) < 0 || sphinx().ps_set_search(ps->get(), "phones") < 0)
     return Result<Transcription>::failure(lm + ": error: cannot load the phonetic language model");
   const std::size_t n = audio.samples.size();
   const std::size_t block = static_cast<std::size_t>(kBlockSeconds * kRecognizerRate);
@@ -255,26 +289,26 @@ Result<Transcription> alignTranscript(const Audio& audio, const std::vector<Pron
   // ends) get an optional silence self-loop.
   std::size_t n_phones = 0;
   for (const Pronounced& w : words) n_phones += w.phones.size();
-  fsg_model_t* fsg = fsg_model_init("align", ps_get_logmath(ps->get()), 1.0f, static_cast<std::int32_t>(n_phones + 1));
+  fsg_model_t* fsg = sphinx().fsg_model_init("align", sphinx().ps_get_logmath(ps->get()), 1.0f, static_cast<std::int32_t>(n_phones + 1));
   std::vector<int> phone_word;  // transcript word of each grammar phoneme
   std::int32_t state = 0;
-  fsg_model_add_silence(fsg, "<sil>", 0, kSilenceProb);
+  sphinx().fsg_model_add_silence(fsg, "<sil>", 0, kSilenceProb);
   for (std::size_t wi = 0; wi < words.size(); ++wi) {
     for (const std::string& p : words[wi].phones) {
-      std::int32_t wid = fsg_model_word_add(fsg, p.c_str());
-      fsg_model_trans_add(fsg, state, state + 1, 0, wid);
+      std::int32_t wid = sphinx().fsg_model_word_add(fsg, p.c_str());
+      sphinx().fsg_model_trans_add(fsg, state, state + 1, 0, wid);
       phone_word.push_back(static_cast<int>(wi));
       ++state;
     }
-    fsg_model_add_silence(fsg, "<sil>", state, kSilenceProb);
+    sphinx().fsg_model_add_silence(fsg, "<sil>", state, kSilenceProb);
   }
   fsg->start_state = 0;
   fsg->final_state = state;
-  if (ps_set_fsg(ps->get(), "align", fsg) < 0 || ps_set_search(ps->get(), "align") < 0) {
-    fsg_model_free(fsg);
+  if (sphinx().ps_set_fsg(ps->get(), "align", fsg) < 0 || sphinx().ps_set_search(ps->get(), "align") < 0) {
+    sphinx().fsg_model_free(fsg);
     return Result<Transcription>::failure("cannot build the alignment grammar");
   }
-  fsg_model_free(fsg);  // the search keeps its own reference
+  sphinx().fsg_model_free(fsg);  // the search keeps its own reference
   Transcription t;
   t.method = "alignment";
   t.duration = audio.seconds;

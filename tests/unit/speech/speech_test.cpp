@@ -1,6 +1,7 @@
 // The speech module's rules on small cases worked out by hand (docs/lipsync.md).
 #include <gtest/gtest.h>
 
+#include "iface/speech/dynlib.h"
 #include "iface/speech/speech.h"
 
 namespace iface::speech {
@@ -130,6 +131,29 @@ TEST(ShapeMap, ParsesTermsAndReportsPlaces) {
   DiagnosticSink bad;
   EXPECT_FALSE(parseShapeMap("AI jaw\n  XY lips\n", "b.shapes", bad));
   EXPECT_EQ(formatDiagnostic(bad.diagnostics()[0]).rfind("b.shapes:2:3: error: unknown mouth position 'XY'", 0), 0u);
+}
+
+// The libraries speech loads at first use (dynlib.h): one that is missing, or a function it does
+// not have, gives a message naming the file, the package and the function; a present one (libm)
+// gives its functions.
+TEST(DynamicLibrary, MissingLibraryAndFunctionAreNamed) {
+  detail::DynamicLibrary missing("libiface-no-such-library.so.7", "iface-no-such-package");
+  std::size_t (*fn)(const char*) = nullptr;
+  missing.find(fn, "strlen");
+  EXPECT_EQ(fn, nullptr);
+  EXPECT_NE(missing.error().find("cannot load libiface-no-such-library.so.7"), std::string::npos) << missing.error();
+  EXPECT_NE(missing.error().find("iface-no-such-package"), std::string::npos) << missing.error();
+
+  detail::DynamicLibrary m("libm.so.6", "libc6");
+  double (*cosine)(double) = nullptr;
+  m.find(cosine, "cos");
+  ASSERT_NE(cosine, nullptr) << m.error();
+  EXPECT_EQ(cosine(0.0), 1.0);
+  EXPECT_TRUE(m.error().empty()) << m.error();
+  int (*none)() = nullptr;
+  m.find(none, "iface_no_such_function");
+  EXPECT_EQ(none, nullptr);
+  EXPECT_NE(m.error().find("libm.so.6 has no function iface_no_such_function"), std::string::npos) << m.error();
 }
 
 }  // namespace
