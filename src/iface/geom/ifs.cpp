@@ -183,8 +183,11 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
           corner_normals.push_back({0, 0, 1});
         }
       }
-  } else if (npv) {
+  } else if (npv && (crease > 0 || opts.corner_map)) {
     // The one crease-normal computation (topology.h); posed meshes reuse the same topology.
+    // Without a crease angle no two faces are smoothed (clause 6.23: only faces whose normals are
+    // less than creaseAngle apart), so a scene's mesh takes the faces' normals (below) without
+    // building the topology; a rig's keeps this path, as its poses do (rig/normals.h).
     // The faces' arrays lent to the topology and taken back: a large mesh is not held twice.
     MeshTopology topo(std::move(faces.idx), std::move(faces.start), points.size());
     topo.cornerNormals(points, crease, ccw, corner_normals);
