@@ -123,6 +123,7 @@ class Builder {
   int exportMaterial(const Node* appearance, bool has_colors, bool double_sided, bool& unlit_out);
   int exportTexture(const Node* texture);
   bool addTriangles(tinygltf::Primitive& prim, const TriMesh& m, bool textured);
+  bool writtenAs(int mesh, const TriMesh& m, bool textured);
   bool addLines(tinygltf::Primitive& prim, const Node& geometry);
   bool addPoints(tinygltf::Primitive& prim, const Node& geometry);
   int exportLight(const Node* n);

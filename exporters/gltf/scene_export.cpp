@@ -463,6 +463,34 @@ std::uint64_t meshKey(const TriMesh& m, bool textured, int material) {
 }
 }  // namespace
 
+// True when mesh `other` (one primitive made by addTriangles) holds exactly what `t` would be
+// written as: the same positions, normals, linear colours, texture coordinates (v flipped) and
+// indices, byte for byte.
+bool Builder::writtenAs(int other, const TriMesh& t, bool textured) {
+  const tinygltf::Primitive& p = model.meshes[static_cast<std::size_t>(other)].primitives[0];
+  if (p.mode != TINYGLTF_MODE_TRIANGLES || p.indices < 0) return false;
+  auto same = [&](const char* name, const void* data, std::size_t count, std::size_t bytes) {
+    auto it = p.attributes.find(name);
+    if (count == 0) return it == p.attributes.end();
+    if (it == p.attributes.end()) return false;
+    const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(it->second)];
+    return a.bufferView >= 0 && a.count == count && elementBytes(a) * count == bytes &&
+           std::memcmp(accessorBytes(*this, a), data, bytes) == 0;
+  };
+  if (!same("POSITION", t.positions.data(), t.positions.size(), t.positions.size() * sizeof(Vec3)) ||
+      !same("NORMAL", t.normals.data(), t.normals.size(), t.normals.size() * sizeof(Vec3)))
+    return false;
+  std::vector<Vec3> linear(t.colors.size());
+  for (std::size_t i = 0; i < linear.size(); ++i) linear[i] = srgbToLinear(t.colors[i]);
+  if (!same("COLOR_0", linear.data(), linear.size(), linear.size() * sizeof(Vec3))) return false;
+  std::vector<float> uv;
+  if (!t.texcoords.empty() && (textured || t.explicit_texcoords))
+    for (const auto& st : t.texcoords) uv.insert(uv.end(), {st[0], 1.0f - st[1]});
+  if (!same("TEXCOORD_0", uv.data(), uv.size() / 2, uv.size() * 4)) return false;
+  const tinygltf::Accessor& ia = model.accessors[static_cast<std::size_t>(p.indices)];
+  return ia.bufferView >= 0 && ia.count == t.indices.size() && readIndices(*this, ia) == t.indices;
+}
+
 int Builder::exportShape(const Node* shape) {
   auto cached = mesh_of_shape.find(shape);
   if (cached != mesh_of_shape.end()) return cached->second;
@@ -527,10 +555,8 @@ int Builder::exportShape(const Node* shape) {
       prim.material = exportMaterial(app, has_colors, double_sided, unlit);
       key = meshKey(rec.tri, textured, prim.material);
       for (int other : mesh_of_geometry[key]) {
-        const TriMesh& o = shapes[shape_of_mesh[other]].tri;
         if (model.meshes[static_cast<std::size_t>(other)].primitives[0].material == prim.material &&
-            o.positions == rec.tri.positions && o.normals == rec.tri.normals && o.colors == rec.tri.colors &&
-            o.texcoords == rec.tri.texcoords && o.indices == rec.tri.indices) {
+            writtenAs(other, rec.tri, textured)) {
           mesh_of_shape[shape] = other;
           if (report) ++report->shared_meshes;
           return other;
@@ -540,6 +566,11 @@ int Builder::exportShape(const Node* shape) {
     if (!addTriangles(prim, rec.tri, textured)) return -1;
     if (opts.draco && !dracoCompress(*this, prim, rec.tri, sink)) return -1;
     if (shareable) mesh_of_geometry[key].push_back(static_cast<int>(model.meshes.size()));
+    // Nothing animates a shareable mesh, and later shapes are compared with its written bytes
+    // (writtenAs), so the built mesh is done with: its memory goes to the next shape's (a
+    // many-shape file otherwise held every mesh twice, built and written, to the end). Draco's
+    // bytes are not the mesh's, so those meshes are kept for the comparison.
+    if (shareable && !opts.draco) rec.tri = TriMesh{};
   }
   bool unlit = false;
   if (prim.material < 0) prim.material = exportMaterial(app, has_colors, double_sided, unlit);
