@@ -21,24 +21,13 @@ namespace {
   X(sf_open) X(sf_open_virtual) X(sf_close) X(sf_command) X(sf_strerror) X(sf_error) X(sf_readf_float) \
   X(sf_writef_float)
 
-struct SndfileApi {
-#define IFACE_SNDFILE_MEMBER(f) decltype(&::f) f = nullptr;
-  IFACE_SNDFILE_FUNCTIONS(IFACE_SNDFILE_MEMBER)
-#undef IFACE_SNDFILE_MEMBER
-  detail::DynamicLibrary lib{"libsndfile.so.1", "libsndfile1"};
-  SndfileApi() {
-#define IFACE_SNDFILE_LOOKUP(f) lib.find(f, #f);
-    IFACE_SNDFILE_FUNCTIONS(IFACE_SNDFILE_LOOKUP)
-#undef IFACE_SNDFILE_LOOKUP
-  }
-};
+IFACE_DYNAMIC_API(SndfileApi, "libsndfile.so.1", "libsndfile1", IFACE_SNDFILE_FUNCTIONS);
 
 // The functions; openAudio and writeWav check that they were all found before any other use.
 const SndfileApi& sndfile() {
   static const SndfileApi api;
   return api;
 }
-
 
 struct SndCloser {
   void operator()(SNDFILE* f) const { sndfile().sf_close(f); }

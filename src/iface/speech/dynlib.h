@@ -36,3 +36,16 @@ class DynamicLibrary {
 };
 
 }  // namespace iface::speech::detail
+
+// Declares `struct NAME` holding, for each function f that FUNCTIONS(X) lists as X(f), a member
+// `f` of f's own pointer type, looked up in the library `soname` (Debian package `package`) when
+// the struct is made; `lib.error()` says what was not found. The functions' declarations come from
+// the library's headers.
+#define IFACE_DYNAMIC_API_MEMBER(f) decltype(&::f) f = nullptr;
+#define IFACE_DYNAMIC_API_LOOKUP(f) lib.find(f, #f);
+#define IFACE_DYNAMIC_API(NAME, soname, package, FUNCTIONS) \
+  struct NAME {                                             \
+    FUNCTIONS(IFACE_DYNAMIC_API_MEMBER)                     \
+    ::iface::speech::detail::DynamicLibrary lib{soname, package}; \
+    NAME() { FUNCTIONS(IFACE_DYNAMIC_API_LOOKUP) }          \
+  }

@@ -38,18 +38,8 @@ namespace {
   X(fsg_model_init) X(fsg_model_add_silence) X(fsg_model_word_add) X(fsg_model_trans_add)         \
   X(fsg_model_free)
 
-struct SphinxApi {
-#define IFACE_SPHINX_MEMBER(f) decltype(&::f) f = nullptr;
-  IFACE_SPHINX_FUNCTIONS(IFACE_SPHINX_MEMBER)
-#undef IFACE_SPHINX_MEMBER
-  // The soname; sphinxbase, which holds the fsg_model functions, comes with it.
-  detail::DynamicLibrary lib{"libpocketsphinx.so.3", "libpocketsphinx3"};
-  SphinxApi() {
-#define IFACE_SPHINX_LOOKUP(f) lib.find(f, #f);
-    IFACE_SPHINX_FUNCTIONS(IFACE_SPHINX_LOOKUP)
-#undef IFACE_SPHINX_LOOKUP
-  }
-};
+// The soname; sphinxbase, which holds the fsg_model functions, comes with it.
+IFACE_DYNAMIC_API(SphinxApi, "libpocketsphinx.so.3", "libpocketsphinx3", IFACE_SPHINX_FUNCTIONS);
 
 // The functions; makeDecoder checks that they were all found before any other use.
 const SphinxApi& sphinx() {
