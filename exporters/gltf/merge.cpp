@@ -129,6 +129,7 @@ std::size_t mergeStaticMeshes(Builder& b) {
   struct Group {
     std::vector<Piece> pieces;
     std::size_t vertices = 0;
+    std::size_t indices = 0;  // of the joined primitive (a piece without indices: one per vertex)
   };
   std::map<std::tuple<int, int, std::string>, Group> groups;  // (material, mode, layout)
   std::vector<bool> emptied(nodes, false);
@@ -164,7 +165,9 @@ std::size_t mergeStaticMeshes(Builder& b) {
       }
       Group& g = groups[{p.material, p.mode, layout}];
       g.pieces.push_back({n.mesh, static_cast<int>(pi), world});
-      g.vertices += model.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count;
+      const std::size_t count = model.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count;
+      g.vertices += count;
+      g.indices += p.indices >= 0 ? model.accessors[static_cast<std::size_t>(p.indices)].count : count;
     }
     emptied[static_cast<std::size_t>(ni)] = true;
   }
@@ -181,16 +184,11 @@ std::size_t mergeStaticMeshes(Builder& b) {
   auto countOf = [&](const tinygltf::Primitive& p) {
     return model.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count;
   };
-  auto indexCountOf = [&](const tinygltf::Primitive& p) {
-    return p.indices >= 0 ? model.accessors[static_cast<std::size_t>(p.indices)].count : countOf(p);
-  };
   std::size_t added = 0;
   for (const auto& [key, g] : groups) {
     const tinygltf::Primitive& first = primitiveOf(g.pieces[0]);
     for (const auto& [name, ai] : first.attributes) added += g.vertices * elementBytes(model.accessors[static_cast<std::size_t>(ai)]) + 4;
-    std::size_t idx = 0;
-    for (const Piece& piece : g.pieces) idx += indexCountOf(primitiveOf(piece));
-    added += idx * (g.vertices > 65535 ? 4 : 2) + 4;
+    added += g.indices * (g.vertices > 65535 ? 4 : 2) + 4;
   }
   b.bin.reserve(b.bin.size() + added);
   // A view of `bytes` bytes at the buffer's end, to be filled in.
@@ -217,10 +215,8 @@ std::size_t mergeStaticMeshes(Builder& b) {
       at[name] = b.model.bufferViews[static_cast<std::size_t>(view)].byteOffset;
       out.attributes[name] = b.addAccessor(view, like.componentType, g.vertices, like.type, {}, {}, like.normalized);
     }
-    std::size_t index_count = 0;
-    for (const Piece& piece : g.pieces) index_count += indexCountOf(primitiveOf(piece));
     const bool wide = g.vertices > 65535;
-    const int iview = newView(index_count * (wide ? 4 : 2), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, 0);
+    const int iview = newView(g.indices * (wide ? 4 : 2), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, 0);
     std::size_t index_at = b.model.bufferViews[static_cast<std::size_t>(iview)].byteOffset;
     std::size_t base = 0;
     for (const Piece& piece : g.pieces) {
@@ -288,7 +284,7 @@ std::size_t mergeStaticMeshes(Builder& b) {
       });
     }
     out.indices = b.addAccessor(iview, wide ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                index_count, TINYGLTF_TYPE_SCALAR, {}, {}, false);
+                                g.indices, TINYGLTF_TYPE_SCALAR, {}, {}, false);
     merged.primitives.push_back(std::move(out));
   }
   model.meshes.push_back(std::move(merged));

@@ -351,29 +351,37 @@ int Builder::exportTexture(const Node* tex) {
 
 // ---------------------------------------------------------------- geometry
 
+namespace {
+// The texture coordinates a triangle mesh is written with (empty: none): only where a texture
+// or the file's TextureCoordinate asks for them, and with t flipped, as VRML's t runs up from the
+// bottom of the image and glTF's v runs down from the top.
+std::vector<float> gltfTexcoords(const TriMesh& m, bool textured) {
+  std::vector<float> uv;
+  if (m.texcoords.empty() || !(textured || m.explicit_texcoords)) return uv;
+  uv.reserve(m.texcoords.size() * 2);
+  for (const auto& st : m.texcoords) uv.insert(uv.end(), {st[0], 1.0f - st[1]});
+  return uv;
+}
+// Its vertex colours as written: linear (glTF 2.0 section 3.9.2).
+std::vector<Vec3> linearColors(const TriMesh& m) {
+  std::vector<Vec3> linear(m.colors.size());
+  for (std::size_t i = 0; i < linear.size(); ++i) linear[i] = srgbToLinear(m.colors[i]);
+  return linear;
+}
+}  // namespace
+
+// The buffer grows geometrically by itself (ByteBuffer): a primitive's arrays are appended as
+// they are.
 bool Builder::addTriangles(tinygltf::Primitive& prim, const TriMesh& m, bool textured) {
   if (m.indices.empty()) return false;
-  // Room for this primitive's data at once (positions, normals, uvs, colours, indices), growing
-  // the buffer geometrically: reserving the exact size for every primitive copied the whole
-  // buffer once per mesh, quadratic in the number of shapes.
-  std::size_t need = bin.size() + m.positions.size() * (12 + 12 + 8 + 12) + m.indices.size() * 4 + 64;
-  if (need > bin.capacity()) bin.reserve(std::max(need, bin.capacity() * 2));
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes["POSITION"] = vec3Accessor(m.positions, TINYGLTF_TARGET_ARRAY_BUFFER, true);
   if (!m.normals.empty()) prim.attributes["NORMAL"] = vec3Accessor(m.normals, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-  if (!m.texcoords.empty() && (textured || m.explicit_texcoords)) {
-    // VRML's t runs up from the bottom of the image; glTF's v runs down from the top.
-    std::vector<float> uv;
-    uv.reserve(m.texcoords.size() * 2);
-    for (const auto& st : m.texcoords) uv.insert(uv.end(), {st[0], 1.0f - st[1]});
+  if (std::vector<float> uv = gltfTexcoords(m, textured); !uv.empty()) {
     int view = addView(uv.data(), uv.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER);
-    prim.attributes["TEXCOORD_0"] = addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, m.texcoords.size(), TINYGLTF_TYPE_VEC2);
+    prim.attributes["TEXCOORD_0"] = addAccessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, uv.size() / 2, TINYGLTF_TYPE_VEC2);
   }
-  if (!m.colors.empty()) {
-    std::vector<Vec3> linear(m.colors.size());
-    for (std::size_t i = 0; i < linear.size(); ++i) linear[i] = srgbToLinear(m.colors[i]);
-    prim.attributes["COLOR_0"] = vec3Accessor(linear, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-  }
+  if (!m.colors.empty()) prim.attributes["COLOR_0"] = vec3Accessor(linearColors(m), TINYGLTF_TARGET_ARRAY_BUFFER, false);
   prim.indices = indexAccessor(m.indices, m.positions.size());
   return true;
 }
@@ -464,8 +472,7 @@ std::uint64_t meshKey(const TriMesh& m, bool textured, int material) {
 }  // namespace
 
 // True when mesh `other` (one primitive made by addTriangles) holds exactly what `t` would be
-// written as: the same positions, normals, linear colours, texture coordinates (v flipped) and
-// indices, byte for byte.
+// written as (the same conversions: gltfTexcoords, linearColors), byte for byte.
 bool Builder::writtenAs(int other, const TriMesh& t, bool textured) {
   const tinygltf::Primitive& p = model.meshes[static_cast<std::size_t>(other)].primitives[0];
   if (p.mode != TINYGLTF_MODE_TRIANGLES || p.indices < 0) return false;
@@ -480,12 +487,9 @@ bool Builder::writtenAs(int other, const TriMesh& t, bool textured) {
   if (!same("POSITION", t.positions.data(), t.positions.size(), t.positions.size() * sizeof(Vec3)) ||
       !same("NORMAL", t.normals.data(), t.normals.size(), t.normals.size() * sizeof(Vec3)))
     return false;
-  std::vector<Vec3> linear(t.colors.size());
-  for (std::size_t i = 0; i < linear.size(); ++i) linear[i] = srgbToLinear(t.colors[i]);
+  const std::vector<Vec3> linear = linearColors(t);
   if (!same("COLOR_0", linear.data(), linear.size(), linear.size() * sizeof(Vec3))) return false;
-  std::vector<float> uv;
-  if (!t.texcoords.empty() && (textured || t.explicit_texcoords))
-    for (const auto& st : t.texcoords) uv.insert(uv.end(), {st[0], 1.0f - st[1]});
+  const std::vector<float> uv = gltfTexcoords(t, textured);
   if (!same("TEXCOORD_0", uv.data(), uv.size() / 2, uv.size() * 4)) return false;
   const tinygltf::Accessor& ia = model.accessors[static_cast<std::size_t>(p.indices)];
   return ia.bufferView >= 0 && ia.count == t.indices.size() && readIndices(*this, ia) == t.indices;

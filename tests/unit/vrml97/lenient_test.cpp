@@ -21,6 +21,14 @@ test::Parsed lenient(const std::string& body) {
   return test::parse(std::string(test::kHeader) + body, o);
 }
 
+// What a lenient read kept, written and read again strictly: no error, `nodes` nodes.
+void expectWritesBack(const test::Parsed& p, std::size_t nodes) {
+  const std::string text = writeVrml(*p.scene);
+  auto again = test::parse(text);
+  EXPECT_FALSE(again.sink.hasErrors()) << again.all() << text;
+  EXPECT_EQ(again.scene->nodeCount(), nodes);
+}
+
 TEST(Lenient, UnknownNodeSkippedWholeSiblingsSurvive) {
   auto p = lenient("Group { children [\n"
                    "  KbdSensor { enabled TRUE keys [ \"a\" \"b\" ] inner Transform { } }\n"
@@ -132,9 +140,7 @@ TEST(Lenient, StrictReadStillRefuses) {
 TEST(Lenient, FormattedOutputIsStrictVrml97) {
   auto p = lenient("Group { children [ Teapot { } Shape { geometry Sphere { solid FALSE } } ] }\n");
   EXPECT_FALSE(p.sink.hasErrors()) << p.all();
-  auto again = test::parse(writeVrml(*p.scene));
-  EXPECT_FALSE(again.sink.hasErrors()) << again.all();
-  EXPECT_EQ(again.scene->nodeCount(), 3u);  // Group, Shape, Sphere
+  expectWritesBack(p, 3);  // Group, Shape, Sphere
 }
 
 TEST(Lenient, WhatASkippedFieldHeldGoesWithIt) {
@@ -155,9 +161,7 @@ TEST(Lenient, WhatASkippedFieldHeldGoesWithIt) {
                              "field 'children'; the ROUTE is dropped"));
   EXPECT_THAT(all, HasSubstr("7:7: warning: ROUTE B.fraction_changed TO S.set_fraction names 'B', which is inside "
                              "something skipped; the ROUTE is dropped"));
-  auto again = test::parse(writeVrml(*p.scene));
-  EXPECT_FALSE(again.sink.hasErrors()) << again.all() << writeVrml(*p.scene);
-  EXPECT_EQ(again.scene->nodeCount(), 1u);  // the Group
+  expectWritesBack(p, 1);  // the Group
 }
 
 // A PROTO declared inside a skipped field goes with the field, and so does its name: a later
@@ -172,9 +176,7 @@ TEST(Lenient, AProtoInASkippedFieldTakesItsNameAlong) {
   std::string all = p.all();
   EXPECT_THAT(all, HasSubstr("3:3: warning: PROTO P was written inside the skipped field 'children'; it is dropped"));
   EXPECT_THAT(all, HasSubstr("5:1: warning: unknown node type 'P': skipped with its body"));
-  auto again = test::parse(writeVrml(*p.scene));
-  EXPECT_FALSE(again.sink.hasErrors()) << again.all() << writeVrml(*p.scene);
-  EXPECT_EQ(again.scene->nodeCount(), 1u);  // the Group
+  expectWritesBack(p, 1);  // the Group
 }
 
 // Bad input: clear errors, no crash, no hang.
