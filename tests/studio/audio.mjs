@@ -183,9 +183,14 @@ try {
     // The beeps up to `until` (the page may have played on a little before this read).
     // A sound resumed inside a beep sounds at once: that is no beep's onset.
     const cut = beeps.some((b) => b + at <= src.scene && src.scene <= b + at + kBeep);
-    const scenes = heard.map((h) => h.scene).filter((x) => x <= until && !(cut && Math.abs(x - src.scene) < 0.002));
-    // src.scene is where the sound (re)starts: the cue, or the scene time it resumed from.
-    const expected = beeps.map((b) => b + at).filter((b) => b > src.scene + 0.005 && b <= until);
+    // src.scene is where the sound (re)starts: the cue, or the scene time it resumed from. A beep
+    // beginning within 5 ms of it may or may not be told apart from the start itself (the tap needs
+    // silence before an onset): it is neither expected nor counted when heard.
+    const edge = (b) => b <= src.scene + 0.005;
+    const nearEdgeBeep = (x) => beeps.some((b) => edge(b + at) && Math.abs(x - (b + at)) <= kFrame);
+    const scenes = heard.map((h) => h.scene)
+      .filter((x) => x <= until && !(cut && Math.abs(x - src.scene) < 0.002) && !nearEdgeBeep(x));
+    const expected = beeps.map((b) => b + at).filter((b) => !edge(b) && b <= until);
     beepsChecked += expected.length;
     if (scenes.length !== expected.length) console.log(JSON.stringify(await page.evaluate(() => ({ log: window.studio.audio.log, sources: window.studio.audio.sources, cues: window.studio.audio.cues, t: window.studio.anim.time, now: window.studio.audio.ctx.currentTime, clock: window.studio.audio.clock }))));
     check(scenes.length === expected.length, `${name}: ${expected.length} beeps heard (${scenes.map((s) => s.toFixed(4)).join(', ')})`);
