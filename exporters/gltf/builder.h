@@ -16,6 +16,16 @@
 #include "iface/bake/reduce.h"
 #include "iface/geom/mesh.h"
 
+namespace iface {
+
+struct GltfBytes::Parts {
+  std::string head;             // a .glb: header, JSON chunk, the binary chunk's header; a .gltf: all
+  gltf_detail::ByteBuffer bin;  // the binary chunk's data
+  std::size_t pad = 0;          // zero bytes after it (chunks are 4-byte aligned). Unit: bytes.
+};
+
+}  // namespace iface
+
 namespace iface::gltf_detail {
 
 // One exported Shape: what the rig needs to add morph targets to it.
@@ -83,7 +93,7 @@ class Builder {
   std::map<std::tuple<FileId, std::uint32_t, std::uint32_t>, const Scene*> inline_scenes;
 
   // Writes the model (binary or embedded .gltf).
-  bool finish(std::string& out);
+  bool finish(GltfBytes& out);
 
   const GltfOptions& opts;
   DiagnosticSink& sink;
@@ -96,6 +106,7 @@ class Builder {
   std::map<int, std::size_t> shape_of_mesh;  // glTF mesh -> index in shapes
   std::size_t expanded_nodes = 0;            // VRML nodes exported so far, USEs counted each time
   std::map<std::pair<const Node*, bool>, int> material_of_appearance;  // (Appearance, double-sided)
+  std::map<std::tuple<const Node*, bool, bool>, int> material_of_plain;  // untextured: (Material, colours, double-sided)
   std::map<std::string, std::vector<int>> material_of_value;          // a key of the factors -> materials
   std::map<std::uint64_t, std::vector<int>> mesh_of_geometry;         // meshKey -> glTF meshes
   std::map<std::string, int> texture_of_url;

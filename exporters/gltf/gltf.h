@@ -7,6 +7,8 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "iface/anim/timeline.h"
 #include "iface/bake/baked.h"
@@ -56,9 +58,39 @@ struct GltfReport {
   std::map<std::string, std::size_t> not_carried;  // node type -> count (each also a warning)
 };
 
+// A glTF file as the exporter made it, in pieces: a .glb's header and JSON chunk, its binary
+// chunk, the binary chunk's padding (a .gltf: one piece). Why pieces: joining them copies the whole
+// binary buffer into a new block of the file's size, a tenth of a large scene's conversion
+// (docs/gltf.md, "Speed"); writeFile takes the pieces as they are.
+class GltfBytes {
+ public:
+  GltfBytes();
+  ~GltfBytes();
+  GltfBytes(GltfBytes&&) noexcept;
+  GltfBytes& operator=(GltfBytes&&) noexcept;
+  GltfBytes(const GltfBytes&) = delete;
+  GltfBytes& operator=(const GltfBytes&) = delete;
+
+  // The pieces in file order; valid while this object lives and is not changed.
+  std::vector<std::string_view> pieces() const;
+  // The file's length. Unit: bytes.
+  std::size_t size() const;
+  // The whole file in one string.
+  std::string joined() const;
+
+  struct Parts;  // internal to the exporter
+  Parts& parts() { return *parts_; }
+
+ private:
+  std::unique_ptr<Parts> parts_;
+};
+
 // A static scene (PROTO instances expanded here) to glTF bytes. Everything that cannot be
 // carried (sensors, Script, Text, ...) is a warning naming the node and its position.
 bool sceneToGltf(const Scene& scene, const GltfOptions& opts, std::string& out, GltfReport* report,
+                 DiagnosticSink& sink);
+// The same, in pieces (for writing a large file without joining it first).
+bool sceneToGltf(const Scene& scene, const GltfOptions& opts, GltfBytes& out, GltfReport* report,
                  DiagnosticSink& sink);
 
 // The rig's canonical face with, on each mesh the rig moves, one morph target per expression that
@@ -70,9 +102,18 @@ bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* timeline, const G
 // The same from the bake stage's result (made from this rig; nullptr: no animation).
 bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOptions& opts, std::string& out,
                GltfReport* report, DiagnosticSink& sink);
+// Both, in pieces (for writing a large file without joining it first).
+bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* timeline, const GltfOptions& opts, GltfBytes& out,
+               GltfReport* report, DiagnosticSink& sink);
+bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOptions& opts, GltfBytes& out,
+               GltfReport* report, DiagnosticSink& sink);
 
 // The face without animation (a literal nullptr picks this one, for either of the above).
 inline bool rigToGltf(const FaceRig& rig, std::nullptr_t, const GltfOptions& opts, std::string& out,
+                      GltfReport* report, DiagnosticSink& sink) {
+  return rigToGltf(rig, static_cast<const BakedAnimation*>(nullptr), opts, out, report, sink);
+}
+inline bool rigToGltf(const FaceRig& rig, std::nullptr_t, const GltfOptions& opts, GltfBytes& out,
                       GltfReport* report, DiagnosticSink& sink) {
   return rigToGltf(rig, static_cast<const BakedAnimation*>(nullptr), opts, out, report, sink);
 }

@@ -47,6 +47,11 @@ std::vector<const Route*> sceneRoutes(const Scene& s) {
   std::vector<const Route*> out;
   for (const Statement& st : s.root.statements)
     if (st.kind == Statement::Kind::kRoute) out.push_back(st.route);
+  // Routes inside node bodies are rare: when no node of the file (proto bodies included) has one,
+  // the walk of the scene graph (a twentieth of a many-shape conversion, made four times) finds none.
+  bool inner = false;
+  for (const Node& n : s.allNodes()) inner = inner || !n.inner.empty();
+  if (!inner) return out;
   forEachNode(s.root, false, [&](Node* n) {
     for (const auto& [at, st] : n->inner)
       if (st.kind == Statement::Kind::kRoute) out.push_back(st.route);

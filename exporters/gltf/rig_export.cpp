@@ -111,6 +111,22 @@ using namespace gltf_detail;
 
 bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOptions& opts, std::string& out,
                GltfReport* report, DiagnosticSink& sink) {
+  GltfBytes bytes;
+  bool ok = rigToGltf(rig, tl, opts, bytes, report, sink);
+  out = ok ? bytes.joined() : std::string();
+  return ok;
+}
+
+bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOptions& opts, std::string& out,
+               GltfReport* report, DiagnosticSink& sink) {
+  GltfBytes bytes;
+  bool ok = rigToGltf(rig, baked, opts, bytes, report, sink);
+  out = ok ? bytes.joined() : std::string();
+  return ok;
+}
+
+bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOptions& opts, GltfBytes& out,
+               GltfReport* report, DiagnosticSink& sink) {
   std::unique_ptr<BakedAnimation> baked;
   if (tl && tl->frames > 0 && tl->names.size() == rig.expressions().size()) {
     baked = BakedAnimation::make(rig, *tl, opts.tolerance, BakeContent{}, sink);
@@ -119,7 +135,7 @@ bool rigToGltf(const FaceRig& rig, const anim::WeightTimeline* tl, const GltfOpt
   return rigToGltf(rig, baked.get(), opts, out, report, sink);
 }
 
-bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOptions& opts, std::string& out,
+bool rigToGltf(const FaceRig& rig, const BakedAnimation* baked, const GltfOptions& opts, GltfBytes& out,
                GltfReport* report, DiagnosticSink& sink) {
   Builder b(opts, sink, report);
   b.keep_corner_map = true;

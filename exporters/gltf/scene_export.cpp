@@ -146,11 +146,29 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool double_sided,
     unlit = model.materials[static_cast<std::size_t>(it->second)].extensions.count("KHR_materials_unlit") > 0;
     return it->second;
   }
-  tinygltf::Material m;
   const Node* mat = app ? app->child("material") : nullptr;
   // Only a Material carries a material (clause 6.5); an unresolved EXTERNPROTO instance there
   // (its interface need not have any Material field) exports as no Material.
   if (mat && !(mat->type->builtin && mat->type->name == "Material")) mat = nullptr;
+  // Materials are shared by value (below), except one that an animation drives: it keeps its own,
+  // so that its channel moves only its shapes. (Rig exports share none: the rig's colour deltas
+  // animate materials the tracks do not list.)
+  bool own = !share_meshes;
+  if (mat)
+    for (const AnimTrack& t : tracks)
+      if (t.target == mat) own = true;
+  // An Appearance without texture gives what its Material gives: a file of thousands of Shapes,
+  // each with its own Appearance around one USEd Material, builds and compares that material once.
+  const bool plain = app && !app->child("texture") && !own;
+  if (plain) {
+    auto same = material_of_plain.find({mat, has_colors, double_sided});
+    if (same != material_of_plain.end()) {
+      unlit = model.materials[static_cast<std::size_t>(same->second)].extensions.count("KHR_materials_unlit") > 0;
+      if (!has_colors) material_of_appearance[{app, double_sided}] = same->second;
+      return same->second;
+    }
+  }
+  tinygltf::Material m;
   if (!mat) {
     // No Material: VRML draws it unlit (clause 6.5: lighting off), in the texture or vertex colours, else white.
     unlit = true;
@@ -219,13 +237,7 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool double_sided,
   m.doubleSided = double_sided;
   // Materials are shared by value: files that give every Shape its own Appearance (or Material)
   // with the same fields get one glTF material for them all, not one each (a 3,000-shape KiCad
-  // part had 3,000). A Material that an animation drives keeps its own, so that its channel moves
-  // only its shapes. The glTF name is the first one's.
-  // (Rig exports share none: the rig's colour deltas animate materials the tracks do not list.)
-  bool own = !share_meshes;
-  if (mat)
-    for (const AnimTrack& t : tracks)
-      if (t.target == mat) own = true;
+  // part had 3,000). The glTF name is the first one's.
   int idx = -1;
   if (!own) {
     std::string name = m.name;
@@ -258,6 +270,7 @@ int Builder::exportMaterial(const Node* app, bool has_colors, bool double_sided,
   }
   if (mat && !material_of_vrml.count(mat)) material_of_vrml[mat] = idx;
   if (!has_colors) material_of_appearance[{app, double_sided}] = idx;
+  if (plain) material_of_plain[{mat, has_colors, double_sided}] = idx;
   return idx;
 }
 
@@ -817,8 +830,17 @@ void Builder::exportScene(const Scene& s) {
   // of thousands of accessors (416 bytes each in tinygltf), and vectors grown by doubling spent a
   // third of such a conversion having the system zero the pages of each larger copy. A USE makes
   // more nodes than this counts; those few grow the vectors as usual.
+  // The binary buffer likewise, from the geometry's sizes: a buffer grown by doubling copies
+  // everything into fresh pages each time (a tenth of a many-shape conversion). What it cannot
+  // see (normals split at creases, a Coordinate used twice) grows it as usual; an estimate too
+  // large costs address space only, as pages are made when written.
   {
     std::size_t shape_nodes = 0, group_nodes = 0;
+    std::size_t bin_estimate = 0;  // Unit: bytes.
+    auto count = [&](const Node& n, const char* field) {
+      const FieldValue* v = n.get(field);
+      return v ? v->elementCount() : 0;
+    };
     for (const Node& n : s.allNodes()) {
       if (!n.type) continue;
       const std::string& t = n.type->name;
@@ -826,7 +848,16 @@ void Builder::exportScene(const Scene& s) {
       else if (t == "Transform" || t == "Group" || t == "Anchor" || t == "Billboard" || t == "Collision" || t == "Switch" ||
                t == "LOD" || t == "Inline")
         ++group_nodes;
+      else if (t == "Coordinate") bin_estimate += 24 * count(n, "point");  // float32 positions and normals
+      else if (t == "Normal") bin_estimate += 12 * count(n, "vector");
+      else if (t == "TextureCoordinate") bin_estimate += 8 * count(n, "point");
+      else if (t == "Color") bin_estimate += 16 * count(n, "color");  // RGBA float32
+      else if (t == "IndexedFaceSet" || t == "IndexedLineSet") bin_estimate += 5 * count(n, "coordIndex");
     }
+    // An estimate short of the size costs a copy of the whole buffer, one beyond it nothing: every
+    // point with a normal; indices of 4 bytes, 3(n - 2) of them for a polygon's n + 1 entries (a
+    // quadrilateral: 24 bytes for 5 entries); views 4-byte aligned.
+    if (bin.empty()) bin.reserve(bin_estimate + 4 * shape_nodes);
     // Per shape: one mesh, and at most five accessors and views (positions, normals, texture
     // coordinates, colours, indices); most have three.
     model.meshes.reserve(model.meshes.size() + shape_nodes);
@@ -937,7 +968,8 @@ struct Utf8Fixer {
 // meshopt the fallback buffer and each view's EXT_meshopt_compression. The binary data stays out
 // of the model (no copies of large meshes). A .glb is a 12-byte header, the JSON chunk (padded
 // with spaces) and the BIN chunk (padded with zeros), glTF 2.0 section 4.4.
-bool Builder::finish(std::string& out) {
+bool Builder::finish(GltfBytes& bytes) {
+  GltfBytes::Parts& out = bytes.parts();
   model.asset.version = "2.0";
   model.asset.generator = kGenerator;
   if (opts.meshopt && share_meshes && !opts.keep_nodes) {
@@ -957,6 +989,8 @@ bool Builder::finish(std::string& out) {
   if (utf8.fixed)
     sink.warning({}, "glTF: " + std::to_string(utf8.fixed) + " name(s) or text(s) were not UTF-8 (the first: '" +
                          utf8.first + "'); their other bytes were read as Latin-1");
+  out.bin.clear();
+  out.pad = 0;
   if (!opts.binary) {
     // A .gltf is for people to read: the same JSON, indented.
     std::string uri = data.empty() ? std::string() : "data:application/octet-stream;base64," + base64(data);
@@ -965,31 +999,34 @@ bool Builder::finish(std::string& out) {
       sink.error({}, "glTF: the JSON written is not valid");
       return false;
     }
-    out = j.dump(2);
+    out.head = j.dump(2);
   } else {
+    // GLB (glTF 2.0 spec, section 4.4): a 12-byte header, the JSON chunk padded with spaces, the
+    // BIN chunk padded with zeros, each chunk 4-byte aligned and headed by its length and type.
     std::string json = writeModelJson(*this, data.size(), {});
     while (json.size() % 4) json += ' ';
     std::size_t bin_len = (data.size() + 3) / 4 * 4;
     std::size_t total = 12 + 8 + json.size() + (data.empty() ? 0 : 8 + bin_len);
-    out.clear();
-    out.reserve(total);
-    auto put = [&](std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
-    out += "glTF";
+    std::string& head = out.head;
+    head.clear();
+    head.reserve(12 + 8 + json.size() + 8);
+    auto put = [&](std::uint32_t v) { head.append(reinterpret_cast<const char*>(&v), 4); };
+    head += "glTF";
     put(2);
     put(static_cast<std::uint32_t>(total));
     put(static_cast<std::uint32_t>(json.size()));
-    out += "JSON";
-    out += json;
+    head += "JSON";
+    head += json;
     if (!data.empty()) {
       put(static_cast<std::uint32_t>(bin_len));
-      out.append("BIN\0", 4);
-      out.append(reinterpret_cast<const char*>(data.data()), data.size());
-      out.append(bin_len - data.size(), '\0');
+      head.append("BIN\0", 4);
+      out.pad = bin_len - data.size();
+      out.bin = std::move(data);
     }
   }
   if (report) {
     report->nodes = model.nodes.size();
-    report->bytes = out.size();
+    report->bytes = bytes.size();
   }
   return true;
 }
@@ -1026,7 +1063,39 @@ std::vector<CoordReplacement> coordReplacements(const Scene& s) {
 
 }  // namespace
 
+GltfBytes::GltfBytes() : parts_(std::make_unique<Parts>()) {}
+GltfBytes::~GltfBytes() = default;
+GltfBytes::GltfBytes(GltfBytes&&) noexcept = default;
+GltfBytes& GltfBytes::operator=(GltfBytes&&) noexcept = default;
+
+std::vector<std::string_view> GltfBytes::pieces() const {
+  static constexpr char kZeros[4] = {0, 0, 0, 0};
+  std::vector<std::string_view> v;
+  if (!parts_) return v;
+  if (!parts_->head.empty()) v.emplace_back(parts_->head);
+  if (!parts_->bin.empty()) v.emplace_back(reinterpret_cast<const char*>(parts_->bin.data()), parts_->bin.size());
+  if (parts_->pad) v.emplace_back(kZeros, parts_->pad);
+  return v;
+}
+
+std::size_t GltfBytes::size() const { return parts_ ? parts_->head.size() + parts_->bin.size() + parts_->pad : 0; }
+
+std::string GltfBytes::joined() const {
+  std::string s;
+  s.reserve(size());
+  for (std::string_view p : pieces()) s += p;
+  return s;
+}
+
 bool sceneToGltf(const Scene& scene, const GltfOptions& opts, std::string& out, GltfReport* report,
+                 DiagnosticSink& sink) {
+  GltfBytes bytes;
+  bool ok = sceneToGltf(scene, opts, bytes, report, sink);
+  out = ok ? bytes.joined() : std::string();
+  return ok;
+}
+
+bool sceneToGltf(const Scene& scene, const GltfOptions& opts, GltfBytes& out, GltfReport* report,
                  DiagnosticSink& sink) {
   // The expanded view copies the scene: only worth it when there are PROTOs to expand, or when
   // a Coordinate's points must be replaced by its interpolator's first key (below).

@@ -200,10 +200,10 @@ int runConvert(int argc, char** argv) {
     return kExitError;
   }
   GltfReport report;
-  std::string bytes;
+  GltfBytes bytes;
   bool ok = sceneToGltf(*scene, go, bytes, &report, sink);
   printDiagnostics(sink, args.has("--quiet"));
-  if (!ok || sink.hasErrors() || !writeOutput(args.get("--output"), bytes, "convert")) {
+  if (!ok || sink.hasErrors() || !writeOutput(args.get("--output"), bytes.pieces(), "convert")) {
     writeResult(result, false, psink, sink, scene.get(), 0);
     return kExitError;
   }

@@ -115,12 +115,16 @@ void printDiagnostics(const DiagnosticSink& sink, bool quiet_warnings) {
 }
 
 bool writeOutput(const std::string& path, const std::string& text, const std::string& verb) {
+  return writeOutput(path, std::vector<std::string_view>{text}, verb);
+}
+
+bool writeOutput(const std::string& path, const std::vector<std::string_view>& pieces, const std::string& verb) {
   if (path.empty() || path == "-") {
-    std::fwrite(text.data(), 1, text.size(), stdout);
+    for (std::string_view p : pieces) std::fwrite(p.data(), 1, p.size(), stdout);
     std::fflush(stdout);
     return true;
   }
-  std::string err = writeFile(path, text);
+  std::string err = writeFile(path, pieces);
   if (!err.empty()) {
     std::fprintf(stderr, "iface %s: error: %s\n", verb.c_str(), err.c_str());
     return false;

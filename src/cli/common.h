@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cli/args.h"
@@ -32,6 +33,8 @@ void printDiagnostics(const DiagnosticSink& sink, bool quiet_warnings = false);
 
 // Writes text to a file, or to stdout for "" or "-". Returns false after printing an error.
 bool writeOutput(const std::string& path, const std::string& text, const std::string& verb);
+// The same for an output made in pieces (a .glb's chunks), written one after the other.
+bool writeOutput(const std::string& path, const std::vector<std::string_view>& pieces, const std::string& verb);
 
 // Progress on a terminal: "\riface VERB: WHAT i/n" on stderr, only when stderr is a terminal.
 class Progress {

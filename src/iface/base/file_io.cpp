@@ -168,6 +168,10 @@ std::string writeFileTemporaryPrefix(const std::string& path) {
 }
 
 std::string writeFile(const std::string& path, std::string_view data) {
+  return writeFile(path, std::vector<std::string_view>{data});
+}
+
+std::string writeFile(const std::string& path, const std::vector<std::string_view>& pieces) {
   auto failed = [&](const std::string& why) { return "cannot write " + path + ": " + why; };
   struct stat st {};
   bool exists = ::stat(path.c_str(), &st) == 0;
@@ -194,15 +198,17 @@ std::string writeFile(const std::string& path, std::string_view data) {
   }
   bool ok = fchmod(fd, mode) == 0;
   int err = ok ? 0 : errno;
-  for (std::size_t done = 0; ok && done < data.size();) {
-    ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ok = false;
-      err = n < 0 ? errno : ENOSPC;
-      break;
+  for (std::string_view data : pieces) {
+    for (std::size_t done = 0; ok && done < data.size();) {
+      ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        ok = false;
+        err = n < 0 ? errno : ENOSPC;
+        break;
+      }
+      done += static_cast<std::size_t>(n);
     }
-    done += static_cast<std::size_t>(n);
   }
   // On the disk before the rename: a crash never leaves a short file under the final name.
   if (ok && fsync(fd) != 0) {

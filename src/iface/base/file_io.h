@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "iface/base/result.h"
 
@@ -35,6 +36,8 @@ Result<std::string> readMaybeGzipFile(const std::string& path,
 
 // Writes a whole file (through a temporary name, renamed into place). Returns an error message or "".
 std::string writeFile(const std::string& path, std::string_view data);
+// The same for a file given in pieces, written one after the other.
+std::string writeFile(const std::string& path, const std::vector<std::string_view>& pieces);
 
 // The name every temporary file writeFile makes for `path` starts with (in path's directory):
 // ".NAME.tmp-". A process killed between mkstemp and rename leaves one behind; whoever reruns the
