@@ -194,7 +194,8 @@ bool meshoptCompress(Builder& b, DiagnosticSink& sink);
 // attribute layout), and prunes the hierarchy left empty (scene conversion with --meshopt).
 // Returns the primitives joined (0: nothing changed). Defined in merge.cpp.
 std::size_t mergeStaticMeshes(Builder& b);
-// Drops nodes, meshes, accessors and views nothing refers to, with their bytes. In merge.cpp.
-void compactModel(Builder& b);
+// Drops nodes, meshes, accessors and views nothing refers to, with their bytes; the views of buffer 1
+// (in `second`, which mergeStaticMeshes writes) are packed after the others. In merge.cpp.
+void compactModel(Builder& b, const ByteBuffer* second = nullptr);
 
 }  // namespace iface::gltf_detail

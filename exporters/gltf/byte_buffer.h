@@ -52,6 +52,12 @@ class ByteBuffer {
     }
     size_ = n;
   }
+  // New bytes left as they are, for the caller to write every one of them: zeroing first touched
+  // each fresh page twice (a twentieth of a --meshopt conversion of 4,000 shapes).
+  void resizeForOverwrite(std::size_t n) {
+    if (n > cap_) grow(n > 2 * cap_ ? n : 2 * cap_);
+    size_ = n;
+  }
   void append(const void* bytes, std::size_t n) {
     if (n == 0) return;
     if (size_ + n > cap_) grow(size_ + n > 2 * cap_ ? size_ + n : 2 * cap_);

@@ -176,8 +176,11 @@ std::size_t mergeStaticMeshes(Builder& b) {
   if (joined < 2) return 0;
 
   // The joined primitives, one mesh in world space under a node at the scene's root, written
-  // straight into the buffer: room for every group's streams and indices is reserved at once and
-  // each piece is copied to its place (no intermediate streams, no buffer that regrows).
+  // into a buffer of their own (views of buffer 1 until compactModel packs them after the views
+  // kept): room for every group's streams and indices is reserved at once and each piece is
+  // copied to its place. Why not at the end of the buffer: it holds the pieces, and growing it by
+  // their size copied the whole buffer into fresh memory (a tenth of converting 4,000 shapes);
+  // packed, the joined bytes land on pages the pieces had.
   auto primitiveOf = [&](const Piece& piece) -> const tinygltf::Primitive& {
     return model.meshes[static_cast<std::size_t>(piece.prim_mesh)].primitives[static_cast<std::size_t>(piece.prim)];
   };
@@ -190,13 +193,20 @@ std::size_t mergeStaticMeshes(Builder& b) {
     for (const auto& [name, ai] : first.attributes) added += g.vertices * elementBytes(model.accessors[static_cast<std::size_t>(ai)]) + 4;
     added += g.indices * (g.vertices > 65535 ? 4 : 2) + 4;
   }
-  b.bin.reserve(b.bin.size() + added);
-  // A view of `bytes` bytes at the buffer's end, to be filled in.
+  ByteBuffer joined_bin;
+  joined_bin.reserve(added);
+  // A view of `bytes` bytes at the joined buffer's end (4-byte aligned), to be filled in.
   auto newView = [&](std::size_t bytes, int target, std::size_t stride) {
-    int view = b.addView(nullptr, 0, target, stride);
-    b.model.bufferViews[static_cast<std::size_t>(view)].byteLength = bytes;
-    b.bin.resize(b.bin.size() + bytes);
-    return view;
+    joined_bin.resize((joined_bin.size() + 3) / 4 * 4);
+    tinygltf::BufferView v;
+    v.buffer = 1;
+    v.byteOffset = joined_bin.size();
+    v.byteLength = bytes;
+    v.target = target;
+    v.byteStride = stride;
+    b.model.bufferViews.push_back(std::move(v));
+    joined_bin.resizeForOverwrite(joined_bin.size() + bytes);  // every byte is written below
+    return static_cast<int>(b.model.bufferViews.size() - 1);
   };
   tinygltf::Mesh merged;
   merged.name = "merged";
@@ -227,7 +237,7 @@ std::size_t mergeStaticMeshes(Builder& b) {
       for (const auto& [name, ai] : p.attributes) {
         const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(ai)];
         const std::size_t size = elementBytes(a);
-        unsigned char* s = b.bin.data() + at[name];
+        unsigned char* s = joined_bin.data() + at[name];
         at[name] += count * size;
         std::memcpy(s, accessorBytes(b, a), count * size);
         if (name != "POSITION" && name != "NORMAL") continue;
@@ -263,11 +273,11 @@ std::size_t mergeStaticMeshes(Builder& b) {
       for (std::uint32_t i : own) {
         const auto v = static_cast<std::uint32_t>(base) + i;
         if (wide) {
-          std::memcpy(b.bin.data() + index_at, &v, 4);
+          std::memcpy(joined_bin.data() + index_at, &v, 4);
           index_at += 4;
         } else {
           const auto v16 = static_cast<std::uint16_t>(v);
-          std::memcpy(b.bin.data() + index_at, &v16, 2);
+          std::memcpy(joined_bin.data() + index_at, &v16, 2);
           index_at += 2;
         }
       }
@@ -276,7 +286,8 @@ std::size_t mergeStaticMeshes(Builder& b) {
     // glTF requires POSITION's bounds.
     if (auto pos = out.attributes.find("POSITION"); pos != out.attributes.end()) {
       tinygltf::Accessor& pa = b.model.accessors[static_cast<std::size_t>(pos->second)];
-      const unsigned char* bytes = accessorBytes(b, pa);
+      const unsigned char* bytes =
+          joined_bin.data() + b.model.bufferViews[static_cast<std::size_t>(pa.bufferView)].byteOffset + pa.byteOffset;
       setBounds(pa, 3, base * 3, [bytes](std::size_t i) {
         float v;
         std::memcpy(&v, bytes + 4 * i, 4);
@@ -295,14 +306,14 @@ std::size_t mergeStaticMeshes(Builder& b) {
   model.scenes[0].nodes.push_back(static_cast<int>(model.nodes.size() - 1));
   for (std::size_t ni = 0; ni < nodes; ++ni)
     if (emptied[ni]) model.nodes[ni].mesh = -1;
-  compactModel(b);
+  compactModel(b, &joined_bin);
   return joined;
 }
 
 // Drops what nothing refers to any more: nodes without content (no mesh, camera, extension or
 // extras, not animated, nothing kept under them), then meshes, accessors and buffer views, with
 // their bytes.
-void compactModel(Builder& b) {
+void compactModel(Builder& b, const ByteBuffer* second) {
   auto& model = b.model;
   const std::size_t nodes = model.nodes.size();
   const std::vector<bool> animated = animatedNodes(model);
@@ -401,7 +412,8 @@ void compactModel(Builder& b) {
 
   // Views those accessors and the images use, packed in the buffer in place, in the order of
   // their bytes: each moves down, never up, so no view's bytes are overwritten before they move
-  // (views never overlap: each was appended). No second buffer: this runs on the largest files.
+  // (views never overlap: each was appended). No copy of the buffer: this runs on the largest
+  // files. The views of `second` (buffer 1) follow, copied in.
   std::vector<bool> used(model.bufferViews.size(), false);
   auto mark = [&](int v) {
     if (v >= 0 && static_cast<std::size_t>(v) < used.size()) used[static_cast<std::size_t>(v)] = true;
@@ -418,7 +430,9 @@ void compactModel(Builder& b) {
   for (std::size_t v = 0; v < used.size(); ++v)
     if (used[v]) order.push_back(static_cast<int>(v));
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
-    return model.bufferViews[static_cast<std::size_t>(x)].byteOffset < model.bufferViews[static_cast<std::size_t>(y)].byteOffset;
+    const tinygltf::BufferView& vx = model.bufferViews[static_cast<std::size_t>(x)];
+    const tinygltf::BufferView& vy = model.bufferViews[static_cast<std::size_t>(y)];
+    return std::make_pair(vx.buffer, vx.byteOffset) < std::make_pair(vy.buffer, vy.byteOffset);
   });
   std::vector<int> view_map(model.bufferViews.size(), -1);
   std::vector<tinygltf::BufferView> views;
@@ -427,9 +441,19 @@ void compactModel(Builder& b) {
   for (int v : order) {
     tinygltf::BufferView nv = std::move(model.bufferViews[static_cast<std::size_t>(v)]);
     // 4-byte aligned (glTF 2.0 section 3.6.2.4), as every view's old offset is (addView).
-    const std::size_t to = std::min((at + 3) / 4 * 4, static_cast<std::size_t>(nv.byteOffset));
-    while (at < to) b.bin[at++] = 0;
-    if (nv.byteLength) std::memmove(b.bin.data() + at, b.bin.data() + nv.byteOffset, nv.byteLength);
+    const std::size_t aligned = (at + 3) / 4 * 4;
+    if (nv.buffer == 1 && second) {
+      // From the second buffer, after every view of the first: the buffer grows only where the
+      // joined bytes are more than the bytes dropped.
+      if (aligned + nv.byteLength > b.bin.size()) b.bin.resize(aligned + nv.byteLength);
+      while (at < aligned) b.bin[at++] = 0;
+      if (nv.byteLength) std::memcpy(b.bin.data() + at, second->data() + nv.byteOffset, nv.byteLength);
+      nv.buffer = 0;
+    } else {
+      const std::size_t to = std::min(aligned, static_cast<std::size_t>(nv.byteOffset));
+      while (at < to) b.bin[at++] = 0;
+      if (nv.byteLength) std::memmove(b.bin.data() + at, b.bin.data() + nv.byteOffset, nv.byteLength);
+    }
     nv.byteOffset = at;
     at += nv.byteLength;
     view_map[static_cast<std::size_t>(v)] = static_cast<int>(views.size());
