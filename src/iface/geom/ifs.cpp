@@ -161,8 +161,10 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
   const std::size_t nf = faces.count();
   const std::size_t ncorners = faces.idx.size();
 
-  // Normals, one per corner.
+  // Normals, one per corner: corner_normals[c], or, from creases, slot_normals[corner_slot[c]].
   std::vector<Vec3> corner_normals;
+  std::vector<Vec3> slot_normals;
+  std::vector<std::uint32_t> corner_slot;
   const Node* normal = ifs.child("normal");
   const bool npv = ifs.value("normalPerVertex").asBool();
   if (normal) {
@@ -189,8 +191,10 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
     // less than creaseAngle apart), so a scene's mesh takes the faces' normals (below) without
     // building the topology; a rig's keeps this path, as its poses do (rig/normals.h).
     // The faces' arrays lent to the topology and taken back: a large mesh is not held twice.
+    // Each point's distinct normals once, with a slot per corner (cornerNormalSlots): what the
+    // vertex merge below compares, at a third of the memory of a normal per corner.
     MeshTopology topo(std::move(faces.idx), std::move(faces.start), points.size());
-    topo.cornerNormals(points, crease, ccw, corner_normals);
+    topo.cornerNormalSlots(points, crease, ccw, slot_normals, corner_slot);
     topo.release(faces.idx, faces.start);
   } else {
     flatCornerNormals(points, faces.idx, faces.start, ccw, corner_normals);
@@ -259,6 +263,9 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
     std::vector<std::int32_t> chain_head(points.size(), -1);
     std::vector<std::int32_t> next;                    // per vertex: the previous one of its coordinate
     std::vector<std::int32_t> vertex_color, vertex_tc;  // per vertex: its corner's colour / texCoord index
+    std::vector<std::uint32_t> vertex_slot;              // per vertex: its corner's normal slot
+    const bool slots = !corner_slot.empty();
+    if (slots) vertex_slot.reserve(points.size());
     next.reserve(points.size() + points.size() / 2);
     m.positions.reserve(points.size());
     if (with_normals) m.normals.reserve(points.size());
@@ -273,14 +280,16 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
       for (std::size_t k = 0; k < n; ++k) {
         std::size_t c = faces.start[f] + k;
         const auto point = static_cast<std::uint32_t>(faces.idx[c]);
-        const Vec3 nv = corner_normals[c];
+        const Vec3 nv = slots ? slot_normals[corner_slot[c]] : corner_normals[c];
         const std::int32_t color = corner_color.empty() ? -1 : corner_color[c];
         const std::int32_t tc = corner_tc.empty() ? -1 : corner_tc[c];
         std::int32_t found = -1;
         for (std::int32_t e = chain_head[point]; e >= 0; e = next[static_cast<std::size_t>(e)]) {
           const auto u = static_cast<std::size_t>(e);
-          // Normals compare bit for bit, as equal corners computed alike are.
-          if (with_normals && std::memcmp(&m.normals[u], &nv, sizeof nv) != 0) continue;
+          // Normals compare bit for bit, as equal corners computed alike are (slots of one point
+          // are equal exactly when their normals are).
+          if (with_normals && (slots ? vertex_slot[u] != corner_slot[c] : std::memcmp(&m.normals[u], &nv, sizeof nv) != 0))
+            continue;
           if (!corner_color.empty() && vertex_color[u] != color) continue;
           if (!corner_tc.empty() && vertex_tc[u] != tc) continue;
           found = e;
@@ -292,6 +301,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
           chain_head[point] = found;
           m.positions.push_back(points[point]);
           if (with_normals) m.normals.push_back(nv);
+          if (slots) vertex_slot.push_back(corner_slot[c]);
           m.source_coord.push_back(point);
           if (!corner_color.empty()) vertex_color.push_back(color);
           if (!corner_tc.empty()) vertex_tc.push_back(tc);
@@ -315,7 +325,8 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
           const Vec3& pa = m.positions[vid[a]];
           Vec3 g = cross(m.positions[vid[b]] - pa, m.positions[vid[c]] - pa);
           float len = length(g);
-          const Vec3& fn = corner_normals[faces.start[f]];
+          const std::size_t c0 = faces.start[f];
+          const Vec3& fn = slots ? slot_normals[corner_slot[c0]] : corner_normals[c0];
           if (len > 0 && dot(g, fn) < kFlatCos * len) flat_rule_holds = false;
         }
       };

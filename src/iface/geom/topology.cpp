@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <cstring>
+#include <functional>
 #include <thread>
 
 namespace iface {
@@ -233,6 +235,79 @@ void MeshTopology::cornerNormals(std::span<const Vec3> points, float crease_angl
   if (face_n.capacity() > kKeptScratchFaces) {
     std::vector<Vec3>().swap(face_n);
     std::vector<Vec3>().swap(face_u);
+  }
+}
+
+void MeshTopology::cornerNormalSlots(std::span<const Vec3> points, float crease_angle, bool ccw,
+                                     std::vector<Vec3>& normals, std::vector<std::uint32_t>& slot) const {
+  const Impl& t = *impl_;
+  const std::size_t nf = t.faceCount();
+  slot.assign(t.corners.size(), 0);
+  normals.clear();
+  if (!t.valid || points.size() < t.point_count) {
+    if (!t.corners.empty()) normals.push_back(Vec3{0, 0, 1});
+    return;
+  }
+  // The face normals, as cornerNormals makes them.
+  std::vector<Vec3> face_n(nf), face_u(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    face_n[f] = newell(points, t.corners.data() + t.start[f], t.start[f + 1] - t.start[f]) * (ccw ? 0.5f : -0.5f);
+    face_u[f] = normalize(face_n[f]);
+  }
+  const Vec3* fn = face_n.data();
+  const Vec3* fu = face_u.data();
+  const float cos_crease = std::cos(crease_angle);
+  // Point by point: the normal of each face around the point at that point (the arithmetic of
+  // cornerNormals, in the same order), kept once per distinct value, and written to the slots of
+  // that face's corners there.
+  auto points_range = [&, fn, fu](std::size_t v_begin, std::size_t v_end, std::vector<Vec3>& out) {
+    std::uint32_t first = 0;  // this point's first slot in `out`
+    for (std::size_t v = v_begin; v < v_end; ++v) {
+      first = static_cast<std::uint32_t>(out.size());
+      for (std::uint32_t j = t.row[v]; j < t.row[v + 1]; ++j) {
+        const std::uint32_t f = t.around[j];
+        Vec3 sum;
+        for (std::uint32_t i = t.row[v]; i < t.row[v + 1]; ++i) {
+          const std::uint32_t g = t.around[i];
+          if (g == f || dot(fu[f], fu[g]) > cos_crease) sum += fn[g];
+        }
+        Vec3 n = normalize(sum);
+        if (length(n) == 0) n = fu[f];
+        if (length(n) == 0) {  // a degenerate face: its neighbours' normal, else +Z
+          Vec3 all;
+          for (std::uint32_t i = t.row[v]; i < t.row[v + 1]; ++i) all += fn[t.around[i]];
+          n = length(all) > 0 ? normalize(all) : Vec3{0, 0, 1};
+        }
+        auto s = static_cast<std::uint32_t>(out.size());
+        for (std::uint32_t k = first; k < out.size(); ++k)
+          if (std::memcmp(&out[k], &n, sizeof n) == 0) {
+            s = k;
+            break;
+          }
+        if (s == out.size()) out.push_back(n);
+        for (std::uint32_t c = t.start[f]; c < t.start[f + 1]; ++c)
+          if (static_cast<std::size_t>(t.corners[c]) == v) slot[c] = s;
+      }
+    }
+  };
+  // Large meshes take both halves of the points at once (each point's slots depend only on
+  // shared, read-only data; the second half's are numbered after the first's). Unit: faces.
+  constexpr std::size_t kParallelFaces = 50000;
+  const std::size_t np = t.point_count;
+  normals.reserve(np);
+  if (nf >= kParallelFaces && std::thread::hardware_concurrency() > 1) {
+    const std::size_t mid = np / 2;
+    std::vector<Vec3> second_normals;
+    second_normals.reserve(np - mid);
+    std::thread second(points_range, mid, np, std::ref(second_normals));
+    points_range(0, mid, normals);
+    second.join();
+    const auto offset = static_cast<std::uint32_t>(normals.size());
+    for (std::size_t c = 0; c < t.corners.size(); ++c)
+      if (static_cast<std::size_t>(t.corners[c]) >= mid) slot[c] += offset;
+    normals.insert(normals.end(), second_normals.begin(), second_normals.end());
+  } else {
+    points_range(0, np, normals);
   }
 }
 

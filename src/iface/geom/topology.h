@@ -66,6 +66,14 @@ class MeshTopology {
   // A degenerate face takes its neighbours' normal at that point, else +Z. `points` must have
   // pointCount() entries. Allocates only when `out` is smaller than cornerCount().
   void cornerNormals(std::span<const Vec3> points, float crease_angle, bool ccw, std::vector<Vec3>& out) const;
+  // The same normals, each distinct one of a point stored once: `slot` gets one entry per corner,
+  // an index into `normals`, which holds, point by point (in point order), the bit-distinct
+  // normals of that point's corners. normals[slot[c]] is bit for bit what cornerNormals gives for
+  // corner c, and two corners of one point share a slot exactly when their normals are equal bit
+  // for bit. Why: a large smooth mesh has one normal per point, not per corner (a 2-million-quad
+  // grid: 101 MB of per-corner normals, against 34 MB of slots and 25 MB of normals).
+  void cornerNormalSlots(std::span<const Vec3> points, float crease_angle, bool ccw, std::vector<Vec3>& normals,
+                         std::vector<std::uint32_t>& slot) const;
 
   // Connectivity problems (an edge table over the faces as given: OpenMesh refuses exactly the
   // faces these checks must name, so they do not run on its half-edges).
