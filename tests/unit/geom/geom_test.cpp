@@ -136,6 +136,82 @@ TEST(Geom, CreaseNormalsMatchABruteForceReading) {
   EXPECT_GT(t.detachedFaces(), 0u);
 }
 
+// Clause 6.23 read point by point: the faces around each point found by scanning every face
+// (not the product's rows), each corner's normal the area-weighted sum of those within the crease
+// angle of its own face.
+std::vector<Vec3> creaseNormalsByPoint(const std::vector<Vec3>& pts, const std::vector<std::vector<std::int32_t>>& faces,
+                                       float crease) {
+  std::vector<std::vector<std::size_t>> around(pts.size());
+  std::vector<Vec3> area;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    // The vector area taken about the face's first point (the same vector, better conditioned for
+    // small faces far from the origin).
+    Vec3 a;
+    const Vec3 o = pts[faces[f][0]];
+    for (std::size_t i = 0; i < faces[f].size(); ++i) a += cross(pts[faces[f][i]] - o, pts[faces[f][(i + 1) % faces[f].size()]] - o) * 0.5f;
+    area.push_back(a);
+    for (std::int32_t v : faces[f])
+      if (std::find(around[v].begin(), around[v].end(), f) == around[v].end()) around[v].push_back(f);
+  }
+  std::vector<Vec3> out;
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (std::int32_t v : faces[f]) {
+      Vec3 sum;
+      for (std::size_t g : around[v])
+        if (g == f || dot(normalize(area[f]), normalize(area[g])) > std::cos(crease)) sum += area[g];
+      out.push_back(normalize(sum));
+    }
+  return out;
+}
+
+// Slots: each corner's normal is the one clause 6.23 gives, corners of one point with one normal
+// share a slot, and slots run in point order. A smooth grid of more than 50,000 faces takes the
+// two-thread path, whose second half is numbered after the first.
+TEST(Geom, CreaseNormalSlotsHoldEachPointsNormalsOnce) {
+  auto check = [](const std::vector<Vec3>& pts, const std::vector<std::vector<std::int32_t>>& faces, float crease,
+                  std::size_t expected_slots) {
+    MeshTopology topo(faces, pts.size());
+    ASSERT_TRUE(topo.valid());
+    std::vector<Vec3> normals;
+    std::vector<std::uint32_t> slot;
+    topo.cornerNormalSlots(pts, crease, true, normals, slot);
+    const std::vector<Vec3> want = crease > 3 && faces.size() > 1000 ? creaseNormalsByPoint(pts, faces, crease)
+                                                                    : bruteForceCreaseNormals(pts, faces, crease);
+    ASSERT_EQ(slot.size(), want.size());
+    EXPECT_EQ(normals.size(), expected_slots) << "crease " << crease;
+    std::size_t c = 0;
+    std::vector<std::uint32_t> lowest(pts.size(), ~0u), highest(pts.size(), 0);
+    for (const auto& f : faces)
+      for (std::int32_t v : f) {
+        ASSERT_LT(slot[c], normals.size());
+        EXPECT_LT(length(normals[slot[c]] - want[c]), 1e-4f) << "corner " << c << ", crease " << crease;
+        lowest[v] = std::min(lowest[v], slot[c]);
+        highest[v] = std::max(highest[v], slot[c]);
+        ++c;
+      }
+    for (std::size_t v = 0; v + 1 < pts.size(); ++v) EXPECT_LT(highest[v], lowest[v + 1]) << "point " << v;
+  };
+  std::vector<Vec3> pts;
+  std::vector<std::vector<std::int32_t>> faces;
+  bumpyTorus(pts, faces, 7);
+  // 288 points with four quads each: crease 0 keeps the four (jittered, no two alike) apart,
+  // crease pi joins them into one per point.
+  check(pts, faces, 0.0f, 4 * 288);
+  check(pts, faces, 3.2f, 288);
+  // A wavy 230 x 230 grid (52,441 quads), smooth at crease pi: one normal per point.
+  const int n = 230;
+  std::vector<Vec3> grid;
+  std::vector<std::vector<std::int32_t>> quads;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      float x = i / float(n - 1) * 2 - 1, y = j / float(n - 1) * 2 - 1;
+      grid.push_back({x, y, 0.1f * std::sin(7 * x) * std::cos(5 * y)});
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) quads.push_back({j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i});
+  check(grid, quads, 3.2f, static_cast<std::size_t>(n * n));
+}
+
 TEST(Geom, OneTopologyServesEveryPose) {
   std::vector<Vec3> pts, moved;
   std::vector<std::vector<std::int32_t>> faces;
