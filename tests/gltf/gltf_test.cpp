@@ -12,6 +12,7 @@
 
 #include "exporters/gltf/gltf.h"
 #include "iface/anim/timeline.h"
+#include "iface/base/file_io.h"
 #include "support/test_support.h"
 #include "unit/vrml97/helpers.h"
 
@@ -454,6 +455,62 @@ TEST(Gltf, JsonTextAndNumbersReadBackExactly) {
     EXPECT_NEAR(moved->rotation[3], std::cos(0.15), 1e-7);
   }
 }
+// The .glb in pieces (GltfBytes) read by hand as the GLB layout of glTF 2.0 section 4.4: a
+// 12-byte header ("glTF", version 2, the whole length), a JSON chunk padded with spaces to 4
+// bytes, a BIN chunk padded with zeros; written by writeFile from its pieces, the file is those
+// bytes, and tinygltf loads it.
+TEST(Gltf, GlbPiecesFollowTheBinaryLayout) {
+  auto p = test::parse(
+      "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] } coordIndex [0 1 2] } }\n");
+  GltfBytes glb;
+  DiagnosticSink sink;
+  ASSERT_TRUE(sceneToGltf(*p.scene, GltfOptions{}, glb, nullptr, sink)) << sink.formatAll();
+  const std::vector<std::string_view> pieces = glb.pieces();
+  std::string all;
+  for (std::string_view piece : pieces) all += piece;
+  ASSERT_EQ(all.size(), glb.size());
+  ASSERT_GE(all.size(), 28u);
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, all.data() + at, 4);
+    return v;
+  };
+  EXPECT_EQ(all.substr(0, 4), "glTF");
+  EXPECT_EQ(u32(4), 2u);
+  EXPECT_EQ(u32(8), all.size());
+  const std::uint32_t json_len = u32(12);
+  EXPECT_EQ(json_len % 4, 0u);
+  EXPECT_EQ(all.substr(16, 4), "JSON");
+  const std::string json = all.substr(20, json_len);
+  EXPECT_FALSE(nlohmann::json::parse(json, nullptr, false).is_discarded());
+  const std::size_t bin_at = 20 + json_len;
+  ASSERT_LE(bin_at + 8, all.size());
+  const std::uint32_t bin_len = u32(bin_at);
+  EXPECT_EQ(bin_len % 4, 0u);
+  EXPECT_EQ(all.substr(bin_at + 4, 4), std::string("BIN\0", 4));
+  EXPECT_EQ(bin_at + 8 + bin_len, all.size());
+  // The binary chunk holds the buffer the JSON declares, then zeros.
+  const std::size_t declared = nlohmann::json::parse(json)["buffers"][0]["byteLength"].get<std::size_t>();
+  ASSERT_LE(declared, bin_len);
+  EXPECT_LT(bin_len - declared, 4u);
+  for (std::size_t i = bin_at + 8 + declared; i < all.size(); ++i) EXPECT_EQ(all[i], '\0') << "padding byte " << i;
+  EXPECT_EQ(glb.joined(), all);
+  // Three points of 12 bytes and 3 two-byte indices: 42 bytes, so the chunk is padded.
+  EXPECT_EQ(declared, 42u);
+  EXPECT_EQ(pieces.size(), 3u);
+  const std::string path = test::tempDir("glb-pieces") + "/pieces.glb";
+  ASSERT_EQ(writeFile(path, pieces), "");
+  Result<std::string> back = readFile(path);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(*back, all);
+  tinygltf::Model model;
+  tinygltf::TinyGLTF io;
+  std::string err, warn;
+  EXPECT_TRUE(io.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(all.data()),
+                                      static_cast<unsigned>(all.size()), ""))
+      << err;
+}
+
 // ---------------------------------------------------------------- VRML animation in (clause 6.50, 4.6.8)
 
 const tinygltf::AnimationChannel& channelFor(const tinygltf::Animation& a, const std::string& path) {
