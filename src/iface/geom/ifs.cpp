@@ -117,7 +117,10 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
   const float crease = ifs.value("creaseAngle").asFloat();
   const Node* coord = ifs.child("coord");
   if (!coord) return m;
-  std::vector<Vec3> points = opts.points_override ? *opts.points_override : vec3sOf(coord->value("point"));
+  // The posed points are read where they are (a pose's mesh is built for every frame).
+  std::vector<Vec3> own_points;
+  if (!opts.points_override) own_points = vec3sOf(coord->value("point"));
+  const std::vector<Vec3>& points = opts.points_override ? *opts.points_override : own_points;
   const auto& ci = ifs.value("coordIndex").ints();
 
   // Faces, flat, with the coordIndex position of each corner (per-vertex index arrays follow it).
@@ -263,9 +266,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
     std::vector<std::int32_t> chain_head(points.size(), -1);
     std::vector<std::int32_t> next;                    // per vertex: the previous one of its coordinate
     std::vector<std::int32_t> vertex_color, vertex_tc;  // per vertex: its corner's colour / texCoord index
-    std::vector<std::uint32_t> vertex_slot;              // per vertex: its corner's normal slot
     const bool slots = !corner_slot.empty();
-    if (slots) vertex_slot.reserve(points.size());
     next.reserve(points.size() + points.size() / 2);
     m.positions.reserve(points.size());
     if (with_normals) m.normals.reserve(points.size());
@@ -286,10 +287,10 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
         std::int32_t found = -1;
         for (std::int32_t e = chain_head[point]; e >= 0; e = next[static_cast<std::size_t>(e)]) {
           const auto u = static_cast<std::size_t>(e);
-          // Normals compare bit for bit, as equal corners computed alike are (slots of one point
-          // are equal exactly when their normals are).
-          if (with_normals && (slots ? vertex_slot[u] != corner_slot[c] : std::memcmp(&m.normals[u], &nv, sizeof nv) != 0))
-            continue;
+          // Normals compare bit for bit, as equal corners computed alike are. (Comparing slots
+          // instead would keep 4 more bytes a vertex: 34 MB on a mesh whose creases split every
+          // corner.)
+          if (with_normals && std::memcmp(&m.normals[u], &nv, sizeof nv) != 0) continue;
           if (!corner_color.empty() && vertex_color[u] != color) continue;
           if (!corner_tc.empty() && vertex_tc[u] != tc) continue;
           found = e;
@@ -301,7 +302,6 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
           chain_head[point] = found;
           m.positions.push_back(points[point]);
           if (with_normals) m.normals.push_back(nv);
-          if (slots) vertex_slot.push_back(corner_slot[c]);
           m.source_coord.push_back(point);
           if (!corner_color.empty()) vertex_color.push_back(color);
           if (!corner_tc.empty()) vertex_tc.push_back(tc);
