@@ -68,6 +68,8 @@ class Builder {
 
   // ---- buffers and accessors
   int addView(const void* data, std::size_t bytes, int target = 0, std::size_t stride = 0);
+  // A view of bytes already in place (buffer 0: bin), without writing any.
+  int addViewRecord(int buffer, std::size_t offset, std::size_t bytes, int target, std::size_t stride);
   int addAccessor(int view, int component_type, std::size_t count, int type, std::vector<double> min = {},
                   std::vector<double> max = {}, bool normalized = false);
   int vec3Accessor(const std::vector<Vec3>& v, int target, bool with_bounds);

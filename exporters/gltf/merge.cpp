@@ -198,15 +198,9 @@ std::size_t mergeStaticMeshes(Builder& b) {
   // A view of `bytes` bytes at the joined buffer's end (4-byte aligned), to be filled in.
   auto newView = [&](std::size_t bytes, int target, std::size_t stride) {
     joined_bin.resize((joined_bin.size() + 3) / 4 * 4);
-    tinygltf::BufferView v;
-    v.buffer = 1;
-    v.byteOffset = joined_bin.size();
-    v.byteLength = bytes;
-    v.target = target;
-    v.byteStride = stride;
-    b.model.bufferViews.push_back(std::move(v));
+    const int view = b.addViewRecord(1, joined_bin.size(), bytes, target, stride);
     joined_bin.resizeForOverwrite(joined_bin.size() + bytes);  // every byte is written below
-    return static_cast<int>(b.model.bufferViews.size() - 1);
+    return view;
   };
   tinygltf::Mesh merged;
   merged.name = "merged";

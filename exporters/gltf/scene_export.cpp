@@ -43,13 +43,18 @@ std::string nodeName(const Node* n) { return n->def_name.empty() ? n->type->name
 
 int Builder::addView(const void* data, std::size_t bytes, int target, std::size_t stride) {
   while (bin.size() % 4) bin.push_back(0);  // glTF: accessor data 4-byte aligned
+  const int view = addViewRecord(0, bin.size(), bytes, target, stride);
+  bin.append(data, bytes);
+  return view;
+}
+
+int Builder::addViewRecord(int buffer, std::size_t offset, std::size_t bytes, int target, std::size_t stride) {
   tinygltf::BufferView v;
-  v.buffer = 0;
-  v.byteOffset = bin.size();
+  v.buffer = buffer;
+  v.byteOffset = offset;
   v.byteLength = bytes;
   v.target = target;
   v.byteStride = stride;
-  bin.append(data, bytes);
   model.bufferViews.push_back(std::move(v));
   return static_cast<int>(model.bufferViews.size() - 1);
 }

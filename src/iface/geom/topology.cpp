@@ -178,6 +178,43 @@ std::size_t MeshTopology::faceCount() const { return impl_->faceCount(); }
 std::size_t MeshTopology::cornerCount() const { return impl_->corners.size(); }
 std::size_t MeshTopology::detachedFaces() const { return impl_->countDetached(); }
 
+namespace {
+
+// Clause 6.23: the normal of face f's corner at point v. It averages, weighted by area (fn: half
+// the Newell vectors; fu: their unit vectors), the faces around v (row, around: the topology's
+// rows) within the crease angle of f; a degenerate face takes its neighbours' normal, else +Z.
+Vec3 creaseCornerNormal(const std::uint32_t* row, const std::uint32_t* around, const Vec3* fn, const Vec3* fu,
+                        float cos_crease, std::uint32_t f, std::size_t v) {
+  Vec3 sum;
+  for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) {
+    const std::uint32_t g = around[i];
+    if (g == f || dot(fu[f], fu[g]) > cos_crease) sum += fn[g];
+  }
+  Vec3 n = normalize(sum);
+  if (length(n) == 0) n = fu[f];
+  if (length(n) == 0) {
+    Vec3 all;
+    for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) all += fn[around[i]];
+    n = length(all) > 0 ? normalize(all) : Vec3{0, 0, 1};
+  }
+  return n;
+}
+
+// Each face's area vector (half its Newell vector: the weight clause 6.23 leaves open, chosen so
+// a large face counts more than a sliver next to it; flipped for ccw FALSE) and its unit vector.
+void faceAreaNormals(std::span<const Vec3> points, const std::vector<std::int32_t>& corners,
+                     const std::vector<std::uint32_t>& start, bool ccw, std::vector<Vec3>& face_n, std::vector<Vec3>& face_u) {
+  const std::size_t nf = start.size() - 1;
+  face_n.resize(nf);
+  face_u.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    face_n[f] = newell(points, corners.data() + start[f], start[f + 1] - start[f]) * (ccw ? 0.5f : -0.5f);
+    face_u[f] = normalize(face_n[f]);
+  }
+}
+
+}  // namespace
+
 void MeshTopology::cornerNormals(std::span<const Vec3> points, float crease_angle, bool ccw,
                                  std::vector<Vec3>& out) const {
   const Impl& t = *impl_;
@@ -187,36 +224,16 @@ void MeshTopology::cornerNormals(std::span<const Vec3> points, float crease_angl
     std::fill(out.begin(), out.end(), Vec3{0, 0, 1});
     return;
   }
-  // Half the Newell vector is the area vector: the weight clause 6.23 leaves open, chosen so a
-  // large face counts more than a sliver next to it.
   thread_local std::vector<Vec3> face_n, face_u;
-  face_n.resize(nf);
-  face_u.resize(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
-    face_n[f] = newell(points, t.corners.data() + t.start[f], t.start[f + 1] - t.start[f]) * (ccw ? 0.5f : -0.5f);
-    face_u[f] = normalize(face_n[f]);
-  }
+  faceAreaNormals(points, t.corners, t.start, ccw, face_n, face_u);
   const Vec3* fn = face_n.data();
   const Vec3* fu = face_u.data();
   const float cos_crease = std::cos(crease_angle);
   auto corners = [&, fn, fu](std::size_t f_begin, std::size_t f_end) {
     for (std::size_t f = f_begin; f < f_end; ++f) {
-      for (std::uint32_t c = t.start[f]; c < t.start[f + 1]; ++c) {
-        const std::size_t v = static_cast<std::size_t>(t.corners[c]);
-        Vec3 sum;
-        for (std::uint32_t i = t.row[v]; i < t.row[v + 1]; ++i) {
-          const std::uint32_t g = t.around[i];
-          if (g == f || dot(fu[f], fu[g]) > cos_crease) sum += fn[g];
-        }
-        Vec3 n = normalize(sum);
-        if (length(n) == 0) n = fu[f];
-        if (length(n) == 0) {  // a degenerate face: its neighbours' normal, else +Z
-          Vec3 all;
-          for (std::uint32_t i = t.row[v]; i < t.row[v + 1]; ++i) all += fn[t.around[i]];
-          n = length(all) > 0 ? normalize(all) : Vec3{0, 0, 1};
-        }
-        out[c] = n;
-      }
+      for (std::uint32_t c = t.start[f]; c < t.start[f + 1]; ++c)
+        out[c] = creaseCornerNormal(t.row.data(), t.around.data(), fn, fu, cos_crease, static_cast<std::uint32_t>(f),
+                                    static_cast<std::size_t>(t.corners[c]));
     }
   };
   // Large meshes take both halves at once (each corner's normal depends only on shared,
@@ -248,12 +265,8 @@ void MeshTopology::cornerNormalSlots(std::span<const Vec3> points, float crease_
     if (!t.corners.empty()) normals.push_back(Vec3{0, 0, 1});
     return;
   }
-  // The face normals, as cornerNormals makes them.
-  std::vector<Vec3> face_n(nf), face_u(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
-    face_n[f] = newell(points, t.corners.data() + t.start[f], t.start[f + 1] - t.start[f]) * (ccw ? 0.5f : -0.5f);
-    face_u[f] = normalize(face_n[f]);
-  }
+  std::vector<Vec3> face_n, face_u;
+  faceAreaNormals(points, t.corners, t.start, ccw, face_n, face_u);
   const Vec3* fn = face_n.data();
   const Vec3* fu = face_u.data();
   const float cos_crease = std::cos(crease_angle);
@@ -266,18 +279,7 @@ void MeshTopology::cornerNormalSlots(std::span<const Vec3> points, float crease_
       first = static_cast<std::uint32_t>(out.size());
       for (std::uint32_t j = t.row[v]; j < t.row[v + 1]; ++j) {
         const std::uint32_t f = t.around[j];
-        Vec3 sum;
-        for (std::uint32_t i = t.row[v]; i < t.row[v + 1]; ++i) {
-          const std::uint32_t g = t.around[i];
-          if (g == f || dot(fu[f], fu[g]) > cos_crease) sum += fn[g];
-        }
-        Vec3 n = normalize(sum);
-        if (length(n) == 0) n = fu[f];
-        if (length(n) == 0) {  // a degenerate face: its neighbours' normal, else +Z
-          Vec3 all;
-          for (std::uint32_t i = t.row[v]; i < t.row[v + 1]; ++i) all += fn[t.around[i]];
-          n = length(all) > 0 ? normalize(all) : Vec3{0, 0, 1};
-        }
+        const Vec3 n = creaseCornerNormal(t.row.data(), t.around.data(), fn, fu, cos_crease, f, v);
         auto s = static_cast<std::uint32_t>(out.size());
         for (std::uint32_t k = first; k < out.size(); ++k)
           if (std::memcmp(&out[k], &n, sizeof n) == 0) {
