@@ -258,16 +258,31 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
   // `omit_flat_normals` leaves TriMesh::normals empty and shares vertices across faces.
   const bool flat_candidate = opts.omit_flat_normals && !normal && (!npv || crease <= 0);
   bool flat_rule_holds = flat_candidate;
+  // Crease normals without colour or texture indices: a vertex is exactly a normal slot (a point
+  // and one of its distinct normals), so the merge needs no chains, and each slot's point stands
+  // in for the face lists, which are given back here (on a 2-million-quad grid: 34 MB of corners,
+  // and 21 MB of chains, not held while the mesh is made).
+  const bool by_slot = !corner_slot.empty() && !flat_candidate && corner_color.empty() && corner_tc.empty();
+  std::vector<std::uint32_t> slot_point;  // by_slot: the point of each slot
+  if (by_slot) {
+    slot_point.assign(slot_normals.size(), 0);
+    for (std::size_t c = 0; c < ncorners; ++c) slot_point[corner_slot[c]] = static_cast<std::uint32_t>(faces.idx[c]);
+    std::vector<std::int32_t>().swap(faces.idx);
+  }
+  auto pointAt = [&](std::size_t c) {
+    return by_slot ? slot_point[corner_slot[c]] : static_cast<std::uint32_t>(faces.idx[c]);
+  };
   auto emit = [&](bool with_normals) {
     // Emit triangles, merging corners whose attributes all agree. The candidates for a corner are
     // the vertices already made from its coordinate: a short chain per coordinate, no hashing.
     // What tells vertices of one coordinate apart is kept beside the output arrays (the normal is
     // the output normal itself): 4 bytes per vertex for the chain, 4 more per index table in use.
-    std::vector<std::int32_t> chain_head(points.size(), -1);
+    std::vector<std::int32_t> chain_head(by_slot ? 0 : points.size(), -1);
     std::vector<std::int32_t> next;                    // per vertex: the previous one of its coordinate
     std::vector<std::int32_t> vertex_color, vertex_tc;  // per vertex: its corner's colour / texCoord index
+    std::vector<std::int32_t> vertex_of_slot(by_slot ? slot_normals.size() : 0, -1);  // by_slot: its vertex
     const bool slots = !corner_slot.empty();
-    next.reserve(points.size() + points.size() / 2);
+    if (!by_slot) next.reserve(points.size() + points.size() / 2);
     m.positions.reserve(points.size());
     if (with_normals) m.normals.reserve(points.size());
     m.source_coord.reserve(points.size());
@@ -280,12 +295,12 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
       vid.resize(n);
       for (std::size_t k = 0; k < n; ++k) {
         std::size_t c = faces.start[f] + k;
-        const auto point = static_cast<std::uint32_t>(faces.idx[c]);
+        const std::uint32_t point = pointAt(c);
         const Vec3 nv = slots ? slot_normals[corner_slot[c]] : corner_normals[c];
         const std::int32_t color = corner_color.empty() ? -1 : corner_color[c];
         const std::int32_t tc = corner_tc.empty() ? -1 : corner_tc[c];
-        std::int32_t found = -1;
-        for (std::int32_t e = chain_head[point]; e >= 0; e = next[static_cast<std::size_t>(e)]) {
+        std::int32_t found = by_slot ? vertex_of_slot[corner_slot[c]] : -1;
+        for (std::int32_t e = by_slot ? -1 : chain_head[point]; e >= 0; e = next[static_cast<std::size_t>(e)]) {
           const auto u = static_cast<std::size_t>(e);
           // Normals compare bit for bit, as equal corners computed alike are. (Comparing slots
           // instead would keep 4 more bytes a vertex: 34 MB on a mesh whose creases split every
@@ -297,9 +312,13 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
           break;
         }
         if (found < 0) {
-          found = static_cast<std::int32_t>(next.size());
-          next.push_back(chain_head[point]);
-          chain_head[point] = found;
+          found = static_cast<std::int32_t>(m.positions.size());
+          if (by_slot) {
+            vertex_of_slot[corner_slot[c]] = found;
+          } else {
+            next.push_back(chain_head[point]);
+            chain_head[point] = found;
+          }
           m.positions.push_back(points[point]);
           if (with_normals) m.normals.push_back(nv);
           m.source_coord.push_back(point);
@@ -335,7 +354,7 @@ TriMesh buildIndexedFaceSet(const Node& ifs, DiagnosticSink& sink, const MeshOpt
         continue;
       }
       pts.resize(n);
-      for (std::size_t k = 0; k < n; ++k) pts[k] = points[static_cast<std::size_t>(faces.face(f)[k])];
+      for (std::size_t k = 0; k < n; ++k) pts[k] = points[pointAt(faces.start[f] + k)];
       for (const auto& t : triangulatePolygon(pts, convex)) tri(t[0], t[1], t[2]);
     }
   };
