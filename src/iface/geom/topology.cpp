@@ -183,7 +183,7 @@ namespace {
 // Clause 6.23: the normal of face f's corner at point v. It averages, weighted by area (fn: half
 // the Newell vectors; fu: their unit vectors), the faces around v (row, around: the topology's
 // rows) within the crease angle of f; a degenerate face takes its neighbours' normal, else +Z.
-Vec3 creaseCornerNormal(const std::uint32_t* row, const std::uint32_t* around, const Vec3* fn, const Vec3* fu,
+inline __attribute__((always_inline)) Vec3 creaseCornerNormal(const std::uint32_t* row, const std::uint32_t* around, const Vec3* fn, const Vec3* fu,
                         float cos_crease, std::uint32_t f, std::size_t v) {
   Vec3 sum;
   for (std::uint32_t i = row[v]; i < row[v + 1]; ++i) {
