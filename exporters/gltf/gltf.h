@@ -60,8 +60,8 @@ struct GltfReport {
 
 // A glTF file as the exporter made it, in pieces: a .glb's header and JSON chunk, its binary
 // chunk, the binary chunk's padding (a .gltf: one piece). Why pieces: joining them copies the whole
-// binary buffer into a new block of the file's size, a tenth of a large scene's conversion
-// (docs/gltf.md, "Speed"); writeFile takes the pieces as they are.
+// binary buffer into a new block of the file's size (about 6 % of the CPU time and 12 MB of the
+// peak of converting 4,000 shapes; docs/gltf.md, "Speed"); writeFile takes the pieces as they are.
 class GltfBytes {
  public:
   GltfBytes();
