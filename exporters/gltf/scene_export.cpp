@@ -865,8 +865,10 @@ void Builder::exportScene(const Scene& s) {
     if (bin.empty()) bin.reserve(bin_estimate + 4 * shape_nodes);
     // Per shape: one mesh, and at most five accessors and views (positions, normals, texture
     // coordinates, colours, indices); most have three.
-    model.meshes.reserve(model.meshes.size() + shape_nodes);
-    model.nodes.reserve(model.nodes.size() + shape_nodes + group_nodes + 1);
+    // (One more mesh and node: --meshopt's joined mesh and its holder, which would otherwise
+    // move every mesh and node to a new block at the end.)
+    model.meshes.reserve(model.meshes.size() + shape_nodes + 1);
+    model.nodes.reserve(model.nodes.size() + shape_nodes + group_nodes + 2);
     model.accessors.reserve(model.accessors.size() + 3 * shape_nodes);
     model.bufferViews.reserve(model.bufferViews.size() + 3 * shape_nodes);
   }
