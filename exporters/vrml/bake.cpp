@@ -903,7 +903,47 @@ class VrmlBaker {
         "    }\n"
         "    color_changed = c;\n"
         "  }\n";
-    script->set("url", FieldValue::ofStrings(FieldType::MFString, {js}));
+    // The same in CastleScript, the url a browser without ECMAScript takes next (clause 6.40: the
+    // first url the browser supports): Castle Game Engine runs no ECMAScript but this, so its
+    // faces blush too. CastleScript declares no variables: the Script's own fields serve.
+    auto local = [&](FieldType t, const std::string& name) {
+      FieldDecl d;
+      d.name = name;
+      d.type = t;
+      d.access = Access::kField;
+      d.default_value = FieldValue(t);
+      d.has_default = true;
+      script->script_fields.push_back(d);
+      FieldEntry en;
+      en.declaration = true;
+      en.index = script->interfaceSize() - 1;
+      en.value = FieldValue(t);
+      script->entries.push_back(en);
+    };
+    for (const char* name : {"cs_n", "cs_k", "cs_i", "cs_j"}) local(FieldType::SFInt32, name);
+    local(FieldType::SFFloat, "cs_u");
+    local(FieldType::SFColor, "cs_a");
+    local(FieldType::SFColor, "cs_b");
+    local(FieldType::MFColor, "cs_c");
+    const std::string cs =
+        "castlescript:\n"
+        "function set_fraction(value, timestamp)\n"
+        "  cs_n := array_get_count(indices);\n"
+        "  cs_k := array_get_count(key);\n"
+        "  when(cs_k > 0,\n"
+        "    (cs_i := 0;\n"
+        "     cs_u := 0.0;\n"
+        "     if(value <= array_get(key, 0), cs_i := 0,\n"
+        "       if(value >= array_get(key, cs_k - 1), cs_i := cs_k - 1,\n"
+        "         (while(and(cs_i + 1 < cs_k - 1, value >= array_get(key, cs_i + 1)), cs_i := cs_i + 1);\n"
+        "          cs_u := (value - array_get(key, cs_i)) / (array_get(key, cs_i + 1) - array_get(key, cs_i)))));\n"
+        "     cs_c := base;\n"
+        "     for(cs_j, 0, cs_n - 1,\n"
+        "       (cs_a := array_get(keyValue, cs_i * cs_n + cs_j);\n"
+        "        cs_b := if(cs_u > 0.0, array_get(keyValue, (cs_i + 1) * cs_n + cs_j), cs_a);\n"
+        "        array_set(cs_c, array_get(indices, cs_j), cs_a + (cs_b - cs_a) * cs_u)));\n"
+        "     color_changed := cs_c))\n";
+    script->set("url", FieldValue::ofStrings(FieldType::MFString, {js, cs}));
     proto->body.statements.push_back({Statement::Kind::kNode, script, nullptr, nullptr});
     scene_->root.statements.insert(scene_->root.statements.begin(), {Statement::Kind::kProto, nullptr, proto, nullptr});
     color_proto_ = proto;

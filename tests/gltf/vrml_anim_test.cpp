@@ -744,6 +744,56 @@ TEST(BakeWrlColours, MaterialAndVertexColoursPlayTheHandComputedColours) {
     // The ramp's ends by hand: 0.8 0.4 0.4 at 2 s (weight 1).
     EXPECT_NEAR(got[2][0][0].get<double>(), 0.8, 0.003);
     EXPECT_NEAR(got[2][0][1].get<double>(), 0.4, 0.003);
+
+    // Castle Game Engine runs no ECMAScript: it takes the Script's CastleScript url. Under Xvfb,
+    // view3dscene draws the unlit quad Q (no Appearance: its colours as they are, clause 6.5) at
+    // the same times, on a copy whose clock runs from time 0 (what Castle's --screenshot plays,
+    // as in CastlePlaysTheFaceMoving); the pixel at the picture's centre, on Q, must be the
+    // hand-computed colour, within the tolerance above plus the 8-bit rounding.
+    if (test::run("command -v view3dscene && command -v xvfb-run").status != 0) {
+      if (test::runningInCi()) ADD_FAILURE() << "view3dscene or xvfb-run is missing: scripts/setup installs them";
+      continue;
+    }
+    std::string text = test::readText(out);
+    const std::string start_route = "ROUTE IFACE_Start.enterTime TO IFACE_Clock.set_startTime\n";
+    const std::string stop = "  stopTime 1\n";
+    ASSERT_NE(text.find(start_route), std::string::npos);
+    ASSERT_NE(text.find(stop), std::string::npos);
+    text.erase(text.find(start_route), start_route.size());
+    text.erase(text.find(stop), stop.size());
+    const std::string from0 = dir + "/castle" + (mode.empty() ? "" : "-compact") + ".wrl";
+    test::writeText(from0, text);
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const std::string png = dir + "/castle" + std::to_string(i) + ".png";
+      auto shot = test::run("xvfb-run -a -s '-screen 0 640x480x24' view3dscene " + from0 + " --screenshot " +
+                            std::to_string(times[i]) + " " + png);
+      ASSERT_EQ(shot.status, 0) << shot.err;
+      auto img = loadImageFile(png);
+      ASSERT_TRUE(img) << png;
+      // Castle frames the whole scene: Q is the first shape along the middle row from the left,
+      // read at the middle of its run of pixels that differ from the background (the corner's).
+      const Image& im = img->image;
+      ASSERT_GT(im.width, 0);
+      const auto width = static_cast<std::size_t>(im.width);
+      auto px = [&](std::size_t x, std::size_t y) { return 4 * (y * width + x); };
+      auto background = [&](std::size_t p) {
+        int d = 0;
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(im.rgba[p + c]) - int(im.rgba[c])));
+        return d <= 8;
+      };
+      const auto row = static_cast<std::size_t>(im.height / 2);
+      std::size_t x0 = 0;
+      while (x0 < width && background(px(x0, row))) ++x0;
+      std::size_t x1 = x0;
+      while (x1 < width && !background(px(x1, row))) ++x1;
+      ASSERT_GT(x1, x0 + 10) << "no quad on the middle row of " << png;
+      const std::size_t at = px((x0 + x1) / 2, row);
+      const double tol = (1.0 / 512 + 0.002 + 1e-5) * 255 + 1;  // Unit: 8-bit levels.
+      const double want_r = 255 * got[i][0][0].get<double>(), want_g = 255 * got[i][0][1].get<double>();
+      EXPECT_NEAR(im.rgba[at], want_r, tol) << "Castle at t=" << times[i];
+      EXPECT_NEAR(im.rgba[at + 1], want_g, tol) << "Castle at t=" << times[i];
+      EXPECT_NEAR(im.rgba[at + 2], want_g, tol) << "Castle at t=" << times[i];
+    }
   }
 }
 
