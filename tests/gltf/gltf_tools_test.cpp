@@ -592,6 +592,33 @@ TEST(GltfTools, MaterialColourDeltasArePointerChannels) {
   EXPECT_GE(checked, 6u);
   EXPECT_TRUE(std::find(doc["extensionsUsed"].begin(), doc["extensionsUsed"].end(), "KHR_animation_pointer") !=
               doc["extensionsUsed"].end());
+  // three.js plays the channels (GLTFLoader with Needle's KHR_animation_pointer plugin, as a
+  // viewer adds it): the material's colours at times between frames are the hand-computed ones,
+  // with the weight `iface weights` gives interpolated between its frames, within the colour
+  // keys' reduction (1/512) and what the weight tolerance (0.001) moves a colour.
+  const std::vector<double> times = {0, 0.75, 2, 2.95, 3.6};  // Unit: seconds.
+  std::string list;
+  for (double t : times) list += (list.empty() ? "" : ",") + std::to_string(t);
+  const json played = inspect(glb, "--materials " + list);
+  ASSERT_EQ(played["materials"].size(), times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double x = times[i] * 10;
+    const std::size_t f0 = static_cast<std::size_t>(std::floor(x + 1e-9)), f1 = std::min(f0 + 1, frames.size() - 1);
+    const double u = x - static_cast<double>(f0);
+    const double w0 = frames[f0]["weights"][0], w1 = frames[f1]["weights"][0];
+    const double wt = w0 + (w1 - w0) * u;
+    const double tol = 1.0 / 512 + 0.002;
+    const json& m = played["materials"][i]["materials"];
+    ASSERT_EQ(m.size(), 1u);
+    EXPECT_NEAR(m[0]["color"][0].get<double>(), base + wt * dr, tol) << "three.js at t=" << times[i];
+    EXPECT_NEAR(m[0]["color"][1].get<double>(), base + wt * dg, tol) << "three.js at t=" << times[i];
+    EXPECT_NEAR(m[0]["color"][2].get<double>(), base + wt * dg, tol) << "three.js at t=" << times[i];
+    EXPECT_NEAR(m[0]["emissive"][0].get<double>(), std::max(0.0, wt * srgbToLinearRef(0.2)), tol) << "three.js at t=" << times[i];
+    EXPECT_NEAR(m[0]["emissive"][1].get<double>(), std::max(0.0, wt * srgbToLinearRef(0.1)), tol) << "three.js at t=" << times[i];
+  }
+  // At 2 s (weight 1) the face's full colour, by hand: linear(0.8) and linear(0.4).
+  EXPECT_NEAR(played["materials"][2]["materials"][0]["color"][0].get<double>(), srgbToLinearRef(0.8), 0.003);
+  EXPECT_NEAR(played["materials"][2]["materials"][0]["color"][1].get<double>(), srgbToLinearRef(0.4), 0.003);
   // Compressed with meshopt, the VEC4 base colour output keeps its four components (it was cut
   // to three once: ACCESSOR_TOO_LONG).
   const std::string packed = dir + "/m-meshopt.glb";
@@ -599,6 +626,15 @@ TEST(GltfTools, MaterialColourDeltasArePointerChannels) {
   auto vm = validate({packed});
   ASSERT_EQ(vm.size(), 1u);
   EXPECT_EQ(vm[0]["errors"], 0) << vm[0].dump();
+  // And three.js plays it alike (the output decoded through EXT_meshopt_compression, whose
+  // animation outputs are quantized: within a step of 16 bits).
+  const json packed_played = inspect(packed, "--materials " + list);
+  ASSERT_EQ(packed_played["materials"].size(), times.size());
+  for (std::size_t i = 0; i < times.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(packed_played["materials"][i]["materials"][0]["color"][c].get<double>(),
+                  played["materials"][i]["materials"][0]["color"][c].get<double>(), 1.0 / 32768)
+          << "--meshopt, three.js at t=" << times[i];
 }
 
 // A real web browser plays the baked sample head: Debian's Chromium (through playwright-core)

@@ -3,6 +3,7 @@
 // decoded POSITION and NORMAL arrays when asked), animations (name, duration, tracks), and the
 // morph weights three.js's AnimationMixer gives at the requested times.
 // usage: node inspect.mjs FILE.glb [--times t1,t2,...] [--positions] [--world t1,... [--triangles]]
+//                                  [--materials t1,t2,...]
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -97,8 +98,21 @@ function decodeWithModule(draco, buffer, attributeIDs, attributeTypes) {
   return geometry;
 }
 
+// --materials t1,t2: at each time, every material's colour, opacity and emissive colour (three.js
+// keeps them in linear light) with every animation playing. KHR_animation_pointer, which
+// GLTFLoader does not read itself, through Needle's GLTFLoader plugin (what a three.js viewer
+// adds to play such files).
+const materialTimes = (() => {
+  const i = args.indexOf('--materials');
+  return i >= 0 ? args[i + 1].split(',').map(Number) : [];
+})();
+
 const data = fs.readFileSync(file);
 const loader = new GLTFLoader();
+if (materialTimes.length) {
+  const { GLTFAnimationPointerExtension } = await import('@needle-tools/three-animation-pointer');
+  loader.register((parser) => new GLTFAnimationPointerExtension(parser));
+}
 // Node has no DOM to decode images into: textures become empty THREE.Texture objects (their
 // bytes are checked by the validator instead).
 loader.register((parser) => {
@@ -152,6 +166,30 @@ if (gltf.animations.length && times.length) {
       if (o.name) s.nodes[o.name] = { position: o.position.toArray(), quaternion: o.quaternion.toArray(), scale: o.scale.toArray() };
     });
     out.samples.push(s);
+  }
+}
+if (materialTimes.length) {
+  const mixer = new THREE.AnimationMixer(gltf.scene);
+  for (const clip of gltf.animations) {
+    const a = mixer.clipAction(clip);
+    a.setLoop(THREE.LoopOnce, 1);
+    a.clampWhenFinished = true;
+    a.play();
+  }
+  out.materials = [];
+  for (const t of materialTimes) {
+    mixer.setTime(t);
+    const frame = { time: t, materials: [] };
+    const seen = new Set();
+    gltf.scene.traverse((o) => {
+      if (!o.isMesh) return;
+      for (const m of Array.isArray(o.material) ? o.material : [o.material]) {
+        if (seen.has(m.uuid)) continue;
+        seen.add(m.uuid);
+        frame.materials.push({ name: m.name, color: m.color.toArray(), opacity: m.opacity, emissive: m.emissive ? m.emissive.toArray() : null });
+      }
+    });
+    out.materials.push(frame);
   }
 }
 if (worldTimes.length) {
