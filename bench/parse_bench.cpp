@@ -99,9 +99,8 @@ int main(int argc, char** argv) {
   }
   std::string big = bench::makeBigIndexedFaceSet(200000);
   if (!write_big.empty()) {
-    std::string err = writeFile(write_big, big);
-    if (!err.empty()) {
-      std::fprintf(stderr, "%s\n", err.c_str());
+    if (Result<void> saved = writeFile(write_big, big); !saved) {
+      std::fprintf(stderr, "%s\n", saved.error().c_str());
       return 1;
     }
     std::printf("wrote %s (%zu bytes)\n", write_big.c_str(), big.size());

@@ -502,8 +502,7 @@ PYBIND11_MODULE(iface, m) {
       .def("to_bytes", [](const FaceRig& r) { return py::bytes(r.toBytes()); })
       .def("save",
            [](const FaceRig& r, const std::string& path) {
-             std::string err = r.save(path);
-             if (!err.empty()) raise(err);
+             if (Result<void> saved = r.save(path); !saved) raise(saved.error());
            })
       .def_property_readonly("expression_names", &FaceRig::expressionNames)
       .def_property_readonly("mesh_keys",

@@ -1120,9 +1120,8 @@ int main(int argc, char** argv) {
   const Face canonical = makeCanonical(lay, mouth);
   MouthFrame mf{mouth};
   auto write = [&](const std::string& name, const Face& f) {
-    std::string err = writeFile(dir + "/" + name + ".wrl", writeVrml(*buildScene(f)));
-    if (!err.empty()) {
-      std::fprintf(stderr, "make_head: error: %s\n", err.c_str());
+    if (Result<void> saved = writeFile(dir + "/" + name + ".wrl", writeVrml(*buildScene(f))); !saved) {
+      std::fprintf(stderr, "make_head: error: %s\n", saved.error().c_str());
       std::exit(1);
     }
   };
@@ -1137,9 +1136,8 @@ int main(int argc, char** argv) {
     write(name, f);
     order += std::string(name) + "\n";
   }
-  std::string err = writeFile(dir + "/order.txt", order);
-  if (!err.empty()) {
-    std::fprintf(stderr, "make_head: error: %s\n", err.c_str());
+  if (Result<void> saved = writeFile(dir + "/order.txt", order); !saved) {
+    std::fprintf(stderr, "make_head: error: %s\n", saved.error().c_str());
     return 1;
   }
   std::size_t total = 0;

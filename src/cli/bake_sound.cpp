@@ -34,9 +34,8 @@ bool prepareBakeSound(const AnimationInputs& in, const anim::WeightTimeline& tl,
 
 bool writeBakeSound(const BakeSound& sound) {
   if (sound.path.empty()) return true;
-  std::string err = speech::writeWav(sound.path, sound.samples, sound.rate);
-  if (!err.empty()) {
-    std::fprintf(stderr, "iface bake: %s\n", err.c_str());
+  if (Result<void> written = speech::writeWav(sound.path, sound.samples, sound.rate); !written) {
+    std::fprintf(stderr, "iface bake: %s\n", written.error().c_str());
     return false;
   }
   return true;

@@ -110,7 +110,9 @@ void writeResult(const std::string& path, bool ok, const DiagnosticSink& parse, 
     }
   }
   j += "]}\n";
-  writeFile(path, j);
+  // A batch run that finds no result counts the file as failed; say why here.
+  if (Result<void> written = writeFile(path, j); !written)
+    std::fprintf(stderr, "iface convert: error: %s\n", written.error().c_str());
 }
 
 bool parseShard(const std::string& s, std::size_t& i, std::size_t& n) {

@@ -122,9 +122,8 @@ int runExtract(int argc, char** argv) {
   auto rig = FaceRig::extract(*canon, names, ptrs, eo, sink);
   printDiagnostics(sink);
   if (!rig) return kExitError;
-  std::string err = rig->save(args.get("--output"));
-  if (!err.empty()) {
-    std::fprintf(stderr, "iface extract: error: %s\n", err.c_str());
+  if (Result<void> saved = rig->save(args.get("--output")); !saved) {
+    std::fprintf(stderr, "iface extract: error: %s\n", saved.error().c_str());
     return kExitError;
   }
   std::size_t moved = 0, rigid = 0;

@@ -230,10 +230,10 @@ int runImportTri(int argc, char** argv) {
                    static_cast<unsigned long long>(kMaxOutputRatio));
       return false;
     }
-    std::string err = writeFile((tmp / name).string(), text);
-    if (!err.empty()) std::fprintf(stderr, "iface import-tri: error: %s\n", err.c_str());
+    Result<void> saved = writeFile((tmp / name).string(), text);
+    if (!saved) std::fprintf(stderr, "iface import-tri: error: %s\n", saved.error().c_str());
     files.push_back(name);
-    return err.empty();
+    return saved.ok();
   };
   // The whole import's size is known from the first face: every file is that face with other
   // points. Refused before anything is written.
@@ -278,9 +278,8 @@ int runImportTri(int argc, char** argv) {
       order += std::string(names[a]) + "\n";
     }
   }
-  std::string err = writeFile((tmp / "order.txt").string(), order);
-  if (!err.empty()) {
-    std::fprintf(stderr, "iface import-tri: error: %s\n", err.c_str());
+  if (Result<void> saved = writeFile((tmp / "order.txt").string(), order); !saved) {
+    std::fprintf(stderr, "iface import-tri: error: %s\n", saved.error().c_str());
     return kExitError;
   }
   files.push_back("order.txt");

@@ -33,9 +33,8 @@ bool weightsFromArgs(const Args& args, const FaceRig& rig, std::vector<float>& w
     }
     return true;
   }
-  std::string err;
-  if (!weightsFromSettings(rig, args.all("--set"), w, &err)) {
-    args.usageError("--set: " + err);
+  if (Result<void> set = weightsFromSettings(rig, args.all("--set"), w); !set) {
+    args.usageError("--set: " + set.error());
     return false;
   }
   return true;

@@ -49,9 +49,8 @@ int runRefine(int argc, char** argv) {
   auto refined = refineRig(*rig, ro, sink, &report);
   printDiagnostics(sink);
   if (!refined) return kExitError;
-  std::string err = refined->save(args.get("--output"));
-  if (!err.empty()) {
-    std::fprintf(stderr, "iface refine: error: %s\n", err.c_str());
+  if (Result<void> saved = refined->save(args.get("--output")); !saved) {
+    std::fprintf(stderr, "iface refine: error: %s\n", saved.error().c_str());
     return kExitError;
   }
   std::fprintf(stderr, "iface refine: %zu meshes refined (%zu kept), %zu -> %zu points, %zu -> %zu faces -> %s\n",

@@ -204,9 +204,8 @@ int runRender(int argc, char** argv) {
   printDiagnostics(rsink);
   // A refused resource (a texture outside --root, a device, over the cap) is an error: no picture.
   if (rsink.hasErrors()) return kExitError;
-  std::string err = img.savePng(args.get("--output"));
-  if (!err.empty()) {
-    std::fprintf(stderr, "iface render: error: %s\n", err.c_str());
+  if (Result<void> saved = img.savePng(args.get("--output")); !saved) {
+    std::fprintf(stderr, "iface render: error: %s\n", saved.error().c_str());
     return kExitError;
   }
   return kExitOk;

@@ -147,9 +147,8 @@ int runSheet(int argc, char** argv) {
     }
   }
   printDiagnostics(rsink);
-  std::string err = sheet.savePng(args.get("--output"));
-  if (!err.empty()) {
-    std::fprintf(stderr, "iface sheet: error: %s\n", err.c_str());
+  if (Result<void> saved = sheet.savePng(args.get("--output")); !saved) {
+    std::fprintf(stderr, "iface sheet: error: %s\n", saved.error().c_str());
     return kExitError;
   }
   return kExitOk;

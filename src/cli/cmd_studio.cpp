@@ -329,8 +329,8 @@ int runStudio(int argc_in, char** argv_in) {
     return kExitError;
   }
   printDiagnostics(sink, true);
-  if (std::string e = writeFile((site / "face.glb").string(), glb); !e.empty()) {
-    std::fprintf(stderr, "%s: error: %s\n", (site / "face.glb").c_str(), e.c_str());
+  if (Result<void> written = writeFile((site / "face.glb").string(), glb); !written) {
+    std::fprintf(stderr, "%s: error: %s\n", (site / "face.glb").c_str(), written.error().c_str());
     return kExitError;
   }
   bytes += glb.size();
@@ -350,7 +350,11 @@ int runStudio(int argc_in, char** argv_in) {
     names.insert(name);
     nlohmann::json f = textFile(path, name, ok);
     if (!ok) return f;
-    writeFile((site / "files" / name).string(), f["text"].get<std::string>());
+    if (Result<void> written = writeFile((site / "files" / name).string(), f["text"].get<std::string>()); !written) {
+      std::fprintf(stderr, "iface studio: error: %s\n", written.error().c_str());
+      ok = false;
+      return f;
+    }
     scene["files"].push_back({{"file", path}, {"name", name}});
     if (key) scene[key].push_back(f);
     return f;
@@ -413,8 +417,8 @@ int runStudio(int argc_in, char** argv_in) {
     scene["sounds"].push_back({{"path", snd.path}, {"url", "sounds/" + snd.name}, {"duration", snd.seconds}});
   }
   std::string json = scene.dump();
-  if (std::string e = writeFile((site / "scene.json").string(), json); !e.empty()) {
-    std::fprintf(stderr, "%s: error: %s\n", (site / "scene.json").c_str(), e.c_str());
+  if (Result<void> written = writeFile((site / "scene.json").string(), json); !written) {
+    std::fprintf(stderr, "%s: error: %s\n", (site / "scene.json").c_str(), written.error().c_str());
     return kExitError;
   }
   bytes += json.size();

@@ -124,9 +124,8 @@ bool writeOutput(const std::string& path, const std::vector<std::string_view>& p
     std::fflush(stdout);
     return true;
   }
-  std::string err = writeFile(path, pieces);
-  if (!err.empty()) {
-    std::fprintf(stderr, "iface %s: error: %s\n", verb.c_str(), err.c_str());
+  if (Result<void> written = writeFile(path, pieces); !written) {
+    std::fprintf(stderr, "iface %s: error: %s\n", verb.c_str(), written.error().c_str());
     return false;
   }
   return true;

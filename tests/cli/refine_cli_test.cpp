@@ -84,8 +84,8 @@ TEST_F(RefineCli, SampleHeadCountsAndExpressions) {
     // Each expression: its face and the canonical face subdivided here, independently.
     auto subdivide = [&](const std::vector<Vec3>& pts) {
       Subdivision s;
-      std::string err;
-      EXPECT_TRUE(s.build(faces.corners, faces.start, pts, true, SubdivisionScheme::kLoop, 1, &err)) << err;
+      Result<void> built = s.build(faces.corners, faces.start, pts, true, SubdivisionScheme::kLoop, 1);
+      EXPECT_TRUE(built.ok()) << built.error();
       return s.apply(pts);
     };
     const std::vector<Vec3> canon = subdivide(mesh.points);

@@ -499,7 +499,7 @@ TEST(Gltf, GlbPiecesFollowTheBinaryLayout) {
   EXPECT_EQ(declared, 42u);
   EXPECT_EQ(pieces.size(), 3u);
   const std::string path = test::tempDir("glb-pieces") + "/pieces.glb";
-  ASSERT_EQ(writeFile(path, pieces), "");
+  ASSERT_TRUE(writeFile(path, pieces).ok());
   Result<std::string> back = readFile(path);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(*back, all);

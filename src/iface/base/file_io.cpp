@@ -167,12 +167,14 @@ std::string writeFileTemporaryPrefix(const std::string& path) {
   return "." + std::filesystem::path(path).filename().string() + ".tmp-";
 }
 
-std::string writeFile(const std::string& path, std::string_view data) {
+Result<void> writeFile(const std::string& path, std::string_view data) {
   return writeFile(path, std::vector<std::string_view>{data});
 }
 
-std::string writeFile(const std::string& path, const std::vector<std::string_view>& pieces) {
-  auto failed = [&](const std::string& why) { return "cannot write " + path + ": " + why; };
+Result<void> writeFile(const std::string& path, const std::vector<std::string_view>& pieces) {
+  auto failed = [&](const std::string& why) {
+    return Result<void>::failure(ErrorCode::kIoError, "cannot write " + path + ": " + why);
+  };
   struct stat st {};
   bool exists = ::stat(path.c_str(), &st) == 0;
   if (exists && !S_ISREG(st.st_mode))
@@ -227,7 +229,7 @@ std::string writeFile(const std::string& path, const std::vector<std::string_vie
     ::unlink(tmp.c_str());
     return failed(std::strerror(err));
   }
-  return "";
+  return Result<void>::success();
 }
 
 }  // namespace iface

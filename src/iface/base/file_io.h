@@ -34,10 +34,11 @@ Result<std::string> readFile(const std::string& path, std::size_t max_bytes = kD
 Result<std::string> readMaybeGzipFile(const std::string& path,
                                       std::size_t max_bytes = kDefaultMaxInputBytes);
 
-// Writes a whole file (through a temporary name, renamed into place). Returns an error message or "".
-std::string writeFile(const std::string& path, std::string_view data);
+// Writes a whole file (through a temporary name, renamed into place). A failure's message names
+// the path and why.
+Result<void> writeFile(const std::string& path, std::string_view data);
 // The same for a file given in pieces, written one after the other.
-std::string writeFile(const std::string& path, const std::vector<std::string_view>& pieces);
+Result<void> writeFile(const std::string& path, const std::vector<std::string_view>& pieces);
 
 // The name every temporary file writeFile makes for `path` starts with (in path's directory):
 // ".NAME.tmp-". A process killed between mkstemp and rename leaves one behind; whoever reruns the

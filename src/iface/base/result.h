@@ -43,21 +43,36 @@ constexpr std::string_view errorCodeName(ErrorCode c) {
 }
 
 template <class T>
-class Result {
+class Result;
+
+// What every Result holds besides its value: the failure's code and message, and the ways to
+// make one.
+template <class Derived>
+class ResultFailure {
  public:
-  Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
-  static Result failure(std::string message) { return failure(ErrorCode::kFailed, std::move(message)); }
-  static Result failure(ErrorCode code, std::string message) {
-    Result r;
+  static Derived failure(std::string message) { return failure(ErrorCode::kFailed, std::move(message)); }
+  static Derived failure(ErrorCode code, std::string message) {
+    Derived r;
     r.code_ = code == ErrorCode::kNone ? ErrorCode::kFailed : code;
     r.error_ = std::move(message);
     return r;
   }
   // The failure of another Result, carried over with its code and message.
   template <class U>
-  static Result failureOf(const Result<U>& other) {
+  static Derived failureOf(const Result<U>& other) {
     return failure(other.code(), other.error());
   }
+  const std::string& error() const { return error_; }
+
+ protected:
+  ErrorCode code_ = ErrorCode::kNone;
+  std::string error_;
+};
+
+template <class T>
+class Result : public ResultFailure<Result<T>> {
+ public:
+  Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
   bool ok() const { return value_.has_value(); }
   explicit operator bool() const { return ok(); }
   T& value() { return *value_; }
@@ -66,14 +81,25 @@ class Result {
   const T& operator*() const { return *value_; }
   T* operator->() { return &*value_; }
   const T* operator->() const { return &*value_; }
-  const std::string& error() const { return error_; }
-  ErrorCode code() const { return ok() ? ErrorCode::kNone : code_; }
+  ErrorCode code() const { return ok() ? ErrorCode::kNone : this->code_; }
 
  private:
+  friend class ResultFailure<Result<T>>;
   Result() = default;
   std::optional<T> value_;
-  ErrorCode code_ = ErrorCode::kNone;
-  std::string error_;
+};
+
+// The same for an operation that gives nothing back but success: a default-made Result<void>
+// is a success. The library's functions that can fail return a Result (or report positioned
+// diagnostics to a DiagnosticSink, for input files: docs/embedding.md, "Errors").
+template <>
+class [[nodiscard]] Result<void> : public ResultFailure<Result<void>> {
+ public:
+  Result() = default;
+  static Result success() { return Result(); }
+  bool ok() const { return code_ == ErrorCode::kNone; }
+  explicit operator bool() const { return ok(); }
+  ErrorCode code() const { return code_; }
 };
 
 }  // namespace iface

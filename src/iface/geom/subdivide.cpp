@@ -188,10 +188,11 @@ Subdivision::~Subdivision() = default;
 Subdivision::Subdivision(Subdivision&&) noexcept = default;
 Subdivision& Subdivision::operator=(Subdivision&&) noexcept = default;
 
-bool Subdivision::build(std::span<const std::int32_t> corners, std::span<const std::uint32_t> start,
-                        std::span<const Vec3> points, bool convex, SubdivisionScheme scheme, int levels,
-                        std::string* error) {
-  static const bool quiet = [] {  // refusals are reported through *error instead
+Result<void> Subdivision::build(std::span<const std::int32_t> corners, std::span<const std::uint32_t> start,
+                                std::span<const Vec3> points, bool convex, SubdivisionScheme scheme, int levels) {
+  std::string message;
+  std::string* error = &message;
+  static const bool quiet = [] {  // refusals are reported through the result instead
     omerr().disable();
     return true;
   }();
@@ -209,8 +210,7 @@ bool Subdivision::build(std::span<const std::int32_t> corners, std::span<const s
     for (std::size_t k = 0; k < n; ++k) {
       std::int32_t v = corners[start[f] + k];
       if (v < 0 || static_cast<std::size_t>(v) >= points.size()) {
-        if (error) *error = "face " + std::to_string(f) + " has an index past the points";
-        return false;
+        return Result<void>::failure("face " + std::to_string(f) + " has an index past the points");
       }
       poly.push_back(static_cast<std::uint32_t>(v));
     }
@@ -243,7 +243,8 @@ bool Subdivision::build(std::span<const std::int32_t> corners, std::span<const s
     std::size_t tri = std::stoul(error->substr(5));
     if (tri < root.size()) *error = "face " + std::to_string(root[tri]) + error->substr(error->find(' ', 5));
   }
-  return ok;
+  if (!ok) return Result<void>::failure(message.empty() ? "the faces could not be subdivided" : message);
+  return Result<void>::success();
 }
 
 const SubdividedTopology& Subdivision::topology() const { return impl_->topo; }

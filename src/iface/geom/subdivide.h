@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "iface/base/math.h"
+#include "iface/base/result.h"
 
 namespace iface {
 
@@ -37,12 +38,12 @@ class Subdivision {
 
   // Works out `levels` levels of `scheme` for the faces (flat, as in MeshTopology) over `points`.
   // Loop needs triangles: polygons are triangulated first (with `points`, fanned when convex, ear
-  // clipping otherwise; clause 6.23 convex), the same triangulation for every later apply(). Returns
-  // false with *error set when OpenMesh cannot hold the faces (an edge of more than two faces, a
-  // vertex where separate fans meet, winding that disagrees between neighbours, a repeated
-  // corner): the message names the first such face.
-  bool build(std::span<const std::int32_t> corners, std::span<const std::uint32_t> start, std::span<const Vec3> points,
-             bool convex, SubdivisionScheme scheme, int levels, std::string* error);
+  // clipping otherwise; clause 6.23 convex), the same triangulation for every later apply(). Fails
+  // when OpenMesh cannot hold the faces (an edge of more than two faces, a vertex where separate
+  // fans meet, winding that disagrees between neighbours, a repeated corner): the message names
+  // the first such face.
+  Result<void> build(std::span<const std::int32_t> corners, std::span<const std::uint32_t> start,
+                     std::span<const Vec3> points, bool convex, SubdivisionScheme scheme, int levels);
 
   const SubdividedTopology& topology() const;
 

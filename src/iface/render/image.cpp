@@ -118,10 +118,10 @@ std::string Image::encodePng() const {
   return out;
 }
 
-std::string Image::savePng(const std::string& path) const {
-  if (empty()) return "cannot write an empty image to " + path;
+Result<void> Image::savePng(const std::string& path) const {
+  if (empty()) return Result<void>::failure("cannot write an empty image to " + path);
   std::string bytes = encodePng();
-  if (bytes.empty()) return "could not encode " + path + " as PNG";
+  if (bytes.empty()) return Result<void>::failure("could not encode " + path + " as PNG");
   return writeFile(path, bytes);
 }
 

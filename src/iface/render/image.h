@@ -38,8 +38,8 @@ struct Image {
 
   // PNG bytes (deterministic for the same pixels).
   std::string encodePng() const;
-  // Writes a PNG file; returns "" or an error message.
-  std::string savePng(const std::string& path) const;
+  // Writes a PNG file.
+  Result<void> savePng(const std::string& path) const;
 };
 
 // A decoded image file (PNG, JPEG, GIF's first frame, BMP, ...) with the number of channels it

@@ -209,11 +209,12 @@ std::unique_ptr<FaceRig> refineRig(const FaceRig& rig, const RefineOptions& opts
     plan.ifs_index = i;
     plan.faces = facesOf(ifs->value("coordIndex").ints());
     std::vector<Vec3> points = vec3sOf(coord->value("point"));
-    std::string why;
-    if (plan.faces.start.size() < 2 ||
-        !plan.sub.build(plan.faces.corners, plan.faces.start, points, ifs->value("convex").asBool(), opts.scheme,
-                        opts.levels, &why)) {
-      if (why.empty()) why = "it has no faces";
+    Result<void> built = plan.faces.start.size() < 2
+                             ? Result<void>::failure("it has no faces")
+                             : plan.sub.build(plan.faces.corners, plan.faces.start, points, ifs->value("convex").asBool(),
+                                              opts.scheme, opts.levels);
+    if (!built) {
+      const std::string& why = built.error();
       sink.warning(ifs->loc, "IndexedFaceSet '" + name + "' cannot be subdivided: " + why + "; it is kept as it is");
       if (report) ++report->meshes_kept;
       continue;

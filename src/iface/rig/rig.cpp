@@ -51,34 +51,32 @@ std::optional<double> number(const std::string& s) {
 }
 }  // namespace
 
-bool weightsFromSettings(const FaceRig& rig, const std::vector<std::string>& settings, std::vector<float>& weights,
-                         std::string* error) {
+Result<void> weightsFromSettings(const FaceRig& rig, const std::vector<std::string>& settings,
+                                 std::vector<float>& weights) {
   weights.assign(rig.expressionNames().size(), 0.0f);
-  bool ok = true;
+  std::string problems;  // every bad setting, "; "-separated
+  auto bad = [&](const std::string& why) { problems += (problems.empty() ? "" : "; ") + why; };
   for (const std::string& s : settings) {
     std::size_t eq = s.find('=');
     std::string name = eq == std::string::npos ? s : s.substr(0, eq);
     int i = rig.find(name);
     auto value = eq == std::string::npos ? std::optional<double>(1.0) : number(s.substr(eq + 1));
     if (i < 0) {
-      if (error) *error += (error->empty() ? "" : "; ") + ("unknown expression '" + name + "'");
-      ok = false;
+      bad("unknown expression '" + name + "'");
       continue;
     }
     if (!value) {
-      if (error) *error += (error->empty() ? "" : "; ") + ("'" + s + "' needs NAME=NUMBER");
-      ok = false;
+      bad("'" + s + "' needs NAME=NUMBER");
       continue;
     }
     if (!(std::fabs(*value) <= kMaxPoseWeight)) {
-      if (error)
-        *error += (error->empty() ? "" : "; ") + ("'" + s + "': a weight must be a finite number within +-1e6");
-      ok = false;
+      bad("'" + s + "': a weight must be a finite number within +-1e6");
       continue;
     }
     weights[static_cast<std::size_t>(i)] = static_cast<float>(*value);
   }
-  return ok;
+  if (!problems.empty()) return Result<void>::failure(problems);
+  return Result<void>::success();
 }
 
 }  // namespace iface

@@ -15,6 +15,7 @@
 
 #include "iface/base/diagnostics.h"
 #include "iface/base/math.h"
+#include "iface/base/result.h"
 #include "iface/scene/node.h"
 
 namespace iface {
@@ -136,10 +137,10 @@ class FaceRig {
   static std::unique_ptr<FaceRig> load(const std::string& path, DiagnosticSink& sink);
   static std::unique_ptr<FaceRig> fromBytes(std::string_view bytes, const std::string& name, DiagnosticSink& sink);
   std::string toBytes() const;
-  // "" or an error message. The canonical scene's relative urls (its texture, clause 4.5.3) are
+  // Writes the rig file. The canonical scene's relative urls (its texture, clause 4.5.3) are
   // rewritten to stay relative to where they pointed from the rig's own directory, so that the
   // rig reads its texture wherever it is written.
-  std::string save(const std::string& path) const;
+  Result<void> save(const std::string& path) const;
 
   const std::vector<std::string>& expressionNames() const { return names_; }
   // Index of an expression by name, or -1.
@@ -200,9 +201,9 @@ class FaceRig {
   mutable std::unique_ptr<std::once_flag> canonical_once_ = std::make_unique<std::once_flag>();
 };
 
-// Weights by name: "NAME=W" settings over a rig's expressions (later ones win). Unknown names are
-// errors listed in *error.
-bool weightsFromSettings(const FaceRig& rig, const std::vector<std::string>& settings, std::vector<float>& weights,
-                         std::string* error);
+// Weights by name: "NAME=W" settings over a rig's expressions (later ones win). A failure lists
+// every unknown name and bad value; `weights` then holds the good settings.
+Result<void> weightsFromSettings(const FaceRig& rig, const std::vector<std::string>& settings,
+                                 std::vector<float>& weights);
 
 }  // namespace iface

@@ -182,7 +182,7 @@ bool isRelativeFileUrl(const std::string& u) {
 
 }  // namespace
 
-std::string FaceRig::save(const std::string& path) const {
+Result<void> FaceRig::save(const std::string& path) const {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::path to = fs::absolute(fs::path(path), ec).parent_path().lexically_normal();

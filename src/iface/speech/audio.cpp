@@ -262,24 +262,25 @@ Result<RawAudio> mixSoundtrack(const std::vector<SoundPlacement>& sounds, double
   return mix;
 }
 
-std::string writeWav(const std::string& path, const std::vector<float>& samples, int rate) {
+Result<void> writeWav(const std::string& path, const std::vector<float>& samples, int rate) {
+  auto failed = [&](const std::string& why) { return Result<void>::failure(ErrorCode::kIoError, path + ": error: " + why); };
   SF_INFO info{};
   info.samplerate = rate;
   info.channels = 1;
   info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-  if (!sndfile().lib.error().empty()) return path + ": error: " + sndfile().lib.error();
+  if (!sndfile().lib.error().empty()) return failed(sndfile().lib.error());
   std::string tmp = path + ".tmp";
   SNDFILE* f = sndfile().sf_open(tmp.c_str(), SFM_WRITE, &info);
-  if (!f) return path + ": error: cannot write the audio file (" + sndfile().sf_strerror(nullptr) + ")";
+  if (!f) return failed(std::string("cannot write the audio file (") + sndfile().sf_strerror(nullptr) + ")");
   // Clip instead of wrapping around when the mix exceeds full scale.
   sndfile().sf_command(f, SFC_SET_CLIPPING, nullptr, SF_TRUE);
   sf_count_t n = sndfile().sf_writef_float(f, samples.data(), static_cast<sf_count_t>(samples.size()));
   sndfile().sf_close(f);
   if (n != static_cast<sf_count_t>(samples.size()) || std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
-    return path + ": error: cannot write the audio file";
+    return failed("cannot write the audio file");
   }
-  return "";
+  return Result<void>::success();
 }
 
 }  // namespace iface::speech

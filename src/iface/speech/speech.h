@@ -68,8 +68,8 @@ struct SoundPlacement {
 };
 Result<RawAudio> mixSoundtrack(const std::vector<SoundPlacement>& sounds, double duration, DiagnosticSink& sink);
 
-// Writes mono float samples as 16-bit PCM WAV. Returns an error message or "".
-std::string writeWav(const std::string& path, const std::vector<float>& samples, int rate);
+// Writes mono float samples as 16-bit PCM WAV. A failure's message names the path.
+Result<void> writeWav(const std::string& path, const std::vector<float>& samples, int rate);
 
 // ---- Phonemes ----------------------------------------------------------------------------------
 

@@ -285,8 +285,8 @@ TEST(Geom, LoopSubdivisionByHand) {
     start.push_back(static_cast<std::uint32_t>(corners.size()));
   }
   Subdivision one;
-  std::string err;
-  ASSERT_TRUE(one.build(corners, start, pts, true, SubdivisionScheme::kLoop, 1, &err)) << err;
+  Result<void> built_one = one.build(corners, start, pts, true, SubdivisionScheme::kLoop, 1);
+  ASSERT_TRUE(built_one.ok()) << built_one.error();
   EXPECT_EQ(one.topology().point_count, 18u);
   EXPECT_EQ(one.topology().start.size() - 1, 32u);
   std::vector<Vec3> r = one.apply(pts);
@@ -304,7 +304,8 @@ TEST(Geom, LoopSubdivisionByHand) {
     EXPECT_NEAR(sum, 1.0f, 1e-6f);
   }
   Subdivision two;
-  ASSERT_TRUE(two.build(corners, start, pts, true, SubdivisionScheme::kLoop, 2, &err)) << err;
+  Result<void> built_two = two.build(corners, start, pts, true, SubdivisionScheme::kLoop, 2);
+  ASSERT_TRUE(built_two.ok()) << built_two.error();
   EXPECT_EQ(two.topology().point_count, 66u);
   EXPECT_EQ(two.topology().start.size() - 1, 128u);
 }
@@ -320,8 +321,8 @@ TEST(Geom, CatmullClarkByHand) {
     start.push_back(static_cast<std::uint32_t>(corners.size()));
   }
   Subdivision one;
-  std::string err;
-  ASSERT_TRUE(one.build(corners, start, pts, true, SubdivisionScheme::kCatmullClark, 1, &err)) << err;
+  Result<void> built_one = one.build(corners, start, pts, true, SubdivisionScheme::kCatmullClark, 1);
+  ASSERT_TRUE(built_one.ok()) << built_one.error();
   EXPECT_EQ(one.topology().point_count, 26u);
   EXPECT_EQ(one.topology().start.size() - 1, 24u);
   std::vector<Vec3> r = one.apply(pts);
@@ -333,7 +334,8 @@ TEST(Geom, CatmullClarkByHand) {
   EXPECT_TRUE(hasPoint(r, {0.5f, 0.125f, 0.125f}));
   EXPECT_TRUE(hasPoint(r, {0.5f, 0.5f, 0}));  // a face point: the centroid of face 0
   Subdivision two;
-  ASSERT_TRUE(two.build(corners, start, pts, true, SubdivisionScheme::kCatmullClark, 2, &err)) << err;
+  Result<void> built_two = two.build(corners, start, pts, true, SubdivisionScheme::kCatmullClark, 2);
+  ASSERT_TRUE(built_two.ok()) << built_two.error();
   EXPECT_EQ(two.topology().point_count, 98u);
   EXPECT_EQ(two.topology().start.size() - 1, 96u);
   // A non-manifold fan is refused with the face named.
@@ -341,8 +343,9 @@ TEST(Geom, CatmullClarkByHand) {
   std::vector<Vec3> p5(5);
   std::vector<std::int32_t> fan = {0, 1, 2, 1, 0, 3, 0, 1, 4};
   std::vector<std::uint32_t> fs = {0, 3, 6, 9};
-  EXPECT_FALSE(bad.build(fan, fs, p5, true, SubdivisionScheme::kCatmullClark, 1, &err));
-  EXPECT_THAT(err, ::testing::HasSubstr("face 2"));
+  Result<void> refused = bad.build(fan, fs, p5, true, SubdivisionScheme::kCatmullClark, 1);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_THAT(refused.error(), ::testing::HasSubstr("face 2"));
 }
 
 std::unique_ptr<Scene> g_keep;

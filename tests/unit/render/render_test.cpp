@@ -199,7 +199,7 @@ TEST(Render, ImageTextureUrlResolvesNextToTheSceneFile) {
   Image tex(2, 1);
   tex.set(0, 0, {10, 200, 30, 255});
   tex.set(1, 0, {10, 200, 30, 255});
-  ASSERT_EQ(tex.savePng(dir + "/green.png"), "");
+  ASSERT_TRUE(tex.savePng(dir + "/green.png").ok());
   test::writeText(dir + "/scene.wrl",
                   std::string(test::kHeader) + square(1, 0, "texture ImageTexture { url \"green.png\" }",
                                                       "texCoord TextureCoordinate { point [ 0 0, 1 0, 1 1, 0 1 ] }"));
@@ -219,7 +219,7 @@ TEST(Render, SharedTextureCacheDecodesEachFileOnce) {
   std::string dir = test::tempDir("render-shared-texture");
   Image tex(1, 1);
   tex.set(0, 0, {200, 40, 90, 255});
-  ASSERT_EQ(tex.savePng(dir + "/pink.png"), "");
+  ASSERT_TRUE(tex.savePng(dir + "/pink.png").ok());
   const std::string text = std::string(test::kHeader) + square(1, 0, "texture ImageTexture { url \"pink.png\" }",
                                                                "texCoord TextureCoordinate { point [ 0 0, 1 0, 1 1, 0 1 ] }");
   test::writeText(dir + "/scene.wrl", text);
@@ -357,7 +357,7 @@ TEST(Image, DecodeGarbageFails) {
 
 TEST(Image, SavePngToAMissingDirectoryFails) {
   Image img(2, 2);
-  EXPECT_NE(img.savePng("/nonexistent-dir/x.png"), "");
+  EXPECT_FALSE(img.savePng("/nonexistent-dir/x.png").ok());
 }
 
 TEST(Image, LabelTextDrawsInsideItsBox) {

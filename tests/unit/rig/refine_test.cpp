@@ -141,8 +141,8 @@ std::vector<Vec3> subdivideAlone(const Head& h, const std::vector<Vec3>& pts, Su
     start.push_back(static_cast<std::uint32_t>(corners.size()));
   }
   Subdivision sub;
-  std::string err;
-  EXPECT_TRUE(sub.build(corners, start, pts, true, s, levels, &err)) << err;
+  Result<void> built = sub.build(corners, start, pts, true, s, levels);
+  EXPECT_TRUE(built.ok()) << built.error();
   return sub.apply(pts);
 }
 

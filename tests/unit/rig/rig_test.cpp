@@ -301,11 +301,11 @@ TEST(Rig, WeightsFromSettings) {
   Files keep;
   auto rig = makeRig(standardExpressions(), sink, keep);
   std::vector<float> w;
-  std::string err;
-  EXPECT_TRUE(weightsFromSettings(*rig, {"turn=0.5", "look=-2"}, w, &err));
+  EXPECT_TRUE(weightsFromSettings(*rig, {"turn=0.5", "look=-2"}, w).ok());
   EXPECT_EQ(w, (std::vector<float>{0, 0.5f, 0, 0, -2}));
-  EXPECT_FALSE(weightsFromSettings(*rig, {"nope=1", "lift=x"}, w, &err));
-  EXPECT_EQ(err, "unknown expression 'nope'; 'lift=x' needs NAME=NUMBER");
+  Result<void> bad = weightsFromSettings(*rig, {"nope=1", "lift=x"}, w);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error(), "unknown expression 'nope'; 'lift=x' needs NAME=NUMBER");
 }
 
 }  // namespace

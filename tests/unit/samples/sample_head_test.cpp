@@ -224,7 +224,7 @@ TEST(SampleHead, VascularExpressionsColourTheirAnatomicalRegions) {
 // rig holds them (and in the text form, the same counts).
 TEST(SampleHead, RigInfoListsTheColourChanges) {
   const std::string path = head().dir + "/head.rig";
-  ASSERT_EQ(head().rig->save(path), "");
+  ASSERT_TRUE(head().rig->save(path).ok());
   auto json = test::run("'" + test::ifaceBinary() + "' rig info '" + path + "' --json");
   ASSERT_EQ(json.status, 0) << json.err;
   auto text = test::run("'" + test::ifaceBinary() + "' rig info '" + path + "'");
