@@ -462,6 +462,20 @@ TEST_F(BakeWrl, RotationsPlayTheTimelineWithinTolerance) {
   EXPECT_GT(checked, 50u);
 }
 
+// A copy of a --loop bake whose clock runs from time 0 (startTime 0 and loop, what Castle's
+// --screenshot plays from): the ProximitySensor's start route and the past stopTime removed, the
+// interpolators untouched. False when the bake does not have them.
+bool writeClockFromZero(const std::string& baked, const std::string& copy) {
+  std::string text = test::readText(baked);
+  const std::string start_route = "ROUTE IFACE_Start.enterTime TO IFACE_Clock.set_startTime\n";
+  const std::string stop = "  stopTime 1\n";
+  if (text.find(start_route) == std::string::npos || text.find(stop) == std::string::npos) return false;
+  text.erase(text.find(start_route), start_route.size());
+  text.erase(text.find(stop), stop.size());
+  test::writeText(copy, text);
+  return true;
+}
+
 // Castle Game Engine plays the plain bake: view3dscene (Debian), under Xvfb, draws the baked
 // face at two times of the clip and the rig's own pose at those times (`iface pose`, one
 // unsplit face set with the normals Castle computes); each baked picture matches the pose of its
@@ -476,14 +490,7 @@ TEST_F(BakeWrl, CastlePlaysTheFaceMoving) {
   }
   std::string out = dir_ + "/castle.wrl";
   ASSERT_EQ(test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + out + " --loop --quiet").status, 0);
-  std::string text = test::readText(out);
-  const std::string start_route = "ROUTE IFACE_Start.enterTime TO IFACE_Clock.set_startTime\n";
-  const std::string stop = "  stopTime 1\n";
-  ASSERT_NE(text.find(start_route), std::string::npos);
-  ASSERT_NE(text.find(stop), std::string::npos);
-  text.erase(text.find(start_route), start_route.size());
-  text.erase(text.find(stop), stop.size());
-  test::writeText(dir_ + "/castle0.wrl", text);
+  ASSERT_TRUE(writeClockFromZero(out, dir_ + "/castle0.wrl"));
   DiagnosticSink sink;
   auto rig = FaceRig::load(dir_ + "/head.rig", sink);
   ASSERT_TRUE(rig) << sink.formatAll();
@@ -754,15 +761,8 @@ TEST(BakeWrlColours, MaterialAndVertexColoursPlayTheHandComputedColours) {
       if (test::runningInCi()) ADD_FAILURE() << "view3dscene or xvfb-run is missing: scripts/setup installs them";
       continue;
     }
-    std::string text = test::readText(out);
-    const std::string start_route = "ROUTE IFACE_Start.enterTime TO IFACE_Clock.set_startTime\n";
-    const std::string stop = "  stopTime 1\n";
-    ASSERT_NE(text.find(start_route), std::string::npos);
-    ASSERT_NE(text.find(stop), std::string::npos);
-    text.erase(text.find(start_route), start_route.size());
-    text.erase(text.find(stop), stop.size());
     const std::string from0 = dir + "/castle" + (mode.empty() ? "" : "-compact") + ".wrl";
-    test::writeText(from0, text);
+    ASSERT_TRUE(writeClockFromZero(out, from0));
     for (std::size_t i = 0; i < times.size(); ++i) {
       const std::string png = dir + "/castle" + std::to_string(i) + ".png";
       auto shot = test::run("xvfb-run -a -s '-screen 0 640x480x24' view3dscene " + from0 + " --screenshot " +

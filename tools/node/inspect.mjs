@@ -168,14 +168,20 @@ if (gltf.animations.length && times.length) {
     out.samples.push(s);
   }
 }
-if (materialTimes.length) {
+// A mixer playing the clips (all, or only clip `only`) once each, holding their last frames.
+function playClips(only = -1) {
   const mixer = new THREE.AnimationMixer(gltf.scene);
-  for (const clip of gltf.animations) {
+  for (const [index, clip] of gltf.animations.entries()) {
+    if (only >= 0 && index !== only) continue;
     const a = mixer.clipAction(clip);
     a.setLoop(THREE.LoopOnce, 1);
     a.clampWhenFinished = true;
     a.play();
   }
+  return mixer;
+}
+if (materialTimes.length) {
+  const mixer = playClips();
   out.materials = [];
   for (const t of materialTimes) {
     mixer.setTime(t);
@@ -193,14 +199,7 @@ if (materialTimes.length) {
   }
 }
 if (worldTimes.length) {
-  const mixer = new THREE.AnimationMixer(gltf.scene);
-  for (const [index, clip] of gltf.animations.entries()) {
-    if (onlyClip >= 0 && index !== onlyClip) continue;
-    const a = mixer.clipAction(clip);
-    a.setLoop(THREE.LoopOnce, 1);
-    a.clampWhenFinished = true;
-    a.play();
-  }
+  const mixer = playClips(onlyClip);
   out.world = [];
   for (const t of worldTimes) {
     mixer.setTime(t);
