@@ -1,6 +1,7 @@
 #include "exporters/vrml/bake.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -178,17 +179,30 @@ class VrmlBaker {
   void meshes() {
     for (const BakedMorph& morph : baked_.morphs) {
       if (morph.moved.empty()) continue;  // recoloured only (colors())
-      if (!splitMesh(morph)) wholeMesh(morph);
+      if (!splitMesh(morph)) wholeMesh(morph, wholeKeys(morph));
     }
   }
 
-  // One CoordinateInterpolator (and NormalInterpolator for explicit normals) for the whole mesh.
-  void wholeMesh(const BakedMorph& morph) {
+  // The frames one interpolator for the whole mesh keeps: all its moving points reduced together.
+  std::vector<std::size_t> wholeKeys(const BakedMorph& morph) const {
+    return reduceLinear(morph.points.values, frames_, morph.points.comps, reductionTolerance());
+  }
+
+  // One CoordinateInterpolator (and NormalInterpolator for explicit normals) for the whole mesh,
+  // at `kept` (wholeKeys).
+  void wholeMesh(const BakedMorph& morph, const std::vector<std::size_t>& kept) {
     const RigMesh& mesh = rig_.meshes()[morph.mesh];
     const std::vector<std::uint32_t>& idx = morph.moved;
     Node* coord = keys_.by_key.at(mesh.key);
     const std::vector<float>& track = morph.points.values;
-    const std::vector<std::size_t> kept = reduceLinear(track, frames_, morph.points.comps, reductionTolerance());
+    if (report_) {
+      VrmlBakeReport::Part rp;
+      rp.mesh = mesh.key;
+      rp.points = mesh.points.size();
+      rp.keys = kept.size();
+      rp.whole = true;
+      report_->parts.push_back(rp);
+    }
     // Key values are the whole point arrays (clause 6.14), the unmoved points included.
     std::vector<float> values;
     values.reserve(kept.size() * mesh.points.size() * 3);
@@ -293,9 +307,11 @@ class VrmlBaker {
     return count;
   }
 
-  // Splits a moving mesh into parts (docs/vrml-bake.md, "Moving parts"). False when its face
-  // set is not one this split handles (then the whole mesh is interpolated).
+  // Splits a moving mesh into parts (docs/vrml-bake.md, "Moving parts"), or interpolates it whole
+  // where that is smaller. False when its face set is not one this split handles (then the whole
+  // mesh is interpolated by the caller).
   bool splitMesh(const BakedMorph& morph) {
+    if (o_.parts == VrmlBakeOptions::MeshParts::kWhole) return false;
     const RigMesh& mesh = rig_.meshes()[morph.mesh];
     Node* coord = keys_.by_key.at(mesh.key);
     // The one IndexedFaceSet on this Coordinate, in the one Shape, held in one children list.
@@ -536,6 +552,55 @@ class VrmlBaker {
       std::sort(pt.points.begin(), pt.points.end());
       if (keys.size() > 1) pt.keys.assign(keys.begin(), keys.end());
       if (nkeys.size() > 1) pt.normal_keys.assign(nkeys.begin(), nkeys.end());
+    }
+
+    // Whether the split pays. A mesh whose every face moves, or whose parts would all need most
+    // of its keys, is smaller as one interpolator over all its points with no normals (the
+    // browser makes them from the whole mesh, so no seam needs them); the eyelids and lips of the
+    // sample head are such meshes, the skin is not (docs/vrml-bake.md, Sizes). Both forms are
+    // measured in characters: the still values, indices and keys as they would be printed, and
+    // each key's values as long as the still ones they move from.
+    if (o_.parts == VrmlBakeOptions::MeshParts::kSmaller) {
+      auto chars = [](float v) {  // printed, with its separator. Unit: characters.
+        char buf[32];
+        return static_cast<double>(std::to_chars(buf, buf + sizeof buf, v).ptr - buf + 1);
+      };
+      auto point_chars = [&](std::uint32_t v) { return chars(still[v].x) + chars(still[v].y) + chars(still[v].z); };
+      auto key_chars = [&](const std::vector<std::size_t>& ks) {
+        double c = 0;
+        for (std::size_t f : ks) c += chars(fractions_[f]);
+        return c;
+      };
+      auto index_chars = [](std::size_t i) { return static_cast<double>(std::to_string(i).size() + 1); };
+      // What a part's nodes and an interpolator with its ROUTEs take beside their numbers (a
+      // new Shape, IndexedFaceSet, Coordinate and Normal with their field names and DEF names),
+      // and the "-1", line break and indentation ending each face of an index list. Measured on
+      // written files. Unit: characters.
+      constexpr double kPartChars = 250, kInterpolatorChars = 200, kFaceEndChars = 10;
+      double split = 0;
+      for (std::size_t p = 0; p < parts.size(); ++p) {
+        const Part& pt = parts[p];
+        double pc = 0, nc = 0, ic = 0;
+        for (std::uint32_t v : pt.points) pc += point_chars(v);
+        for (std::size_t g : pt.groups) {
+          const Vec3 r = rounded(still_normals[group_corner[g]]);
+          nc += chars(r.x) + chars(r.y) + chars(r.z);
+        }
+        // The normalIndex (the coordIndex lists of the parts together are about the mesh's own).
+        for (std::size_t c = 0; c < pt.normal_of_corner.size(); ++c) ic += index_chars(pt.normal_of_corner[c]);
+        ic += kFaceEndChars * static_cast<double>(part_faces[p].size());
+        split += kPartChars + pc * static_cast<double>(1 + pt.keys.size()) + key_chars(pt.keys) +
+                 nc * static_cast<double>(1 + pt.normal_keys.size()) + key_chars(pt.normal_keys) + ic +
+                 kInterpolatorChars * ((pt.keys.empty() ? 0 : 1) + (pt.normal_keys.empty() ? 0 : 1));
+      }
+      const std::vector<std::size_t> kept = wholeKeys(morph);
+      double pc = 0;
+      for (std::uint32_t v = 0; v < n; ++v) pc += point_chars(v);
+      const double whole = kInterpolatorChars + pc * static_cast<double>(1 + kept.size()) + key_chars(kept);
+      if (whole <= split) {
+        wholeMesh(morph, kept);
+        return true;
+      }
     }
 
     // 5. The nodes: the mesh's own Shape, IndexedFaceSet and Coordinate hold the first part; the

@@ -23,6 +23,12 @@ struct VrmlBakeOptions {
   // The compact form: the rig's sparse offsets in a PROTO whose Script blends them from per-
   // expression ScalarInterpolator weights (needs an ECMAScript browser; much smaller files).
   bool compact = false;
+  // The plain form's moving meshes (docs/vrml-bake.md, "Moving parts"): split into parts when
+  // that writes fewer characters than one interpolator for the whole mesh (kSmaller), always
+  // where the face set allows it (kSplit), or never (kWhole: the scene's shapes as they are, the
+  // browser making the normals).
+  enum class MeshParts { kSmaller, kSplit, kWhole };
+  MeshParts parts = MeshParts::kSmaller;
   // For bakeToVrml from a timeline: the tolerances of the bake stage (points and translations
   // within tolerance.position of the face's size, rotations, scales, colours; the compact form's
   // weight curves within tolerance.weight).
@@ -43,6 +49,7 @@ struct VrmlBakeReport {
     std::size_t points = 0;       // its points (the seam points counted in every part holding them)
     std::size_t keys = 0;         // of its CoordinateInterpolator; 0: the part never moves
     std::size_t normal_keys = 0;  // of its NormalInterpolator; 0: its normals never change
+    bool whole = false;           // the mesh kept whole (one part, the browser's normals)
   };
   std::vector<Part> parts;
 };

@@ -42,6 +42,9 @@ int runBake(int argc, char** argv) {
   opts.push_back({"--loop", "", false, false, "", ".wrl: loop the animation from load (else a click on the face plays it)"});
   opts.push_back({"--compact", "", false, false, "", ".wrl: a Script blends the sparse offsets from per-expression weights "
                                                      "(smaller; needs ECMAScript)"});
+  opts.push_back({"--parts", "", true, false, "HOW",
+                  ".wrl: moving meshes split into parts that move and parts that do not where that is smaller "
+                  "(smaller, the default), wherever the face set allows it (split), or never (whole)"});
   Args args("bake",
             "RIG --actions FILE... [--expressions FILE...] --script FILE [--fps N] [--duration S] [--seed N] "
             "-o OUT.glb|OUT.gltf|OUT.wrl|OUT.wrl.gz",
@@ -71,8 +74,16 @@ int runBake(int argc, char** argv) {
     if (!t || *t < 0) return args.usageError(std::string(name) + " needs a number >= 0");
     *field = *t;
   }
-  if (!to_vrml && (args.has("--loop") || args.has("--compact")))
-    return args.usageError("--loop and --compact are for .wrl output");
+  if (!to_vrml && (args.has("--loop") || args.has("--compact") || args.has("--parts")))
+    return args.usageError("--loop, --compact and --parts are for .wrl output");
+  VrmlBakeOptions::MeshParts parts = VrmlBakeOptions::MeshParts::kSmaller;
+  if (args.has("--parts")) {
+    const std::string how = args.get("--parts");
+    if (how == "split") parts = VrmlBakeOptions::MeshParts::kSplit;
+    else if (how == "whole") parts = VrmlBakeOptions::MeshParts::kWhole;
+    else if (how != "smaller") return args.usageError("--parts takes smaller, split or whole, not '" + how + "'");
+    if (args.has("--compact")) return args.usageError("--parts is for the plain form, not --compact");
+  }
 #if IFACE_HAVE_GLTF
   GltfOptions go;
   if (!to_vrml) {
@@ -94,6 +105,7 @@ int runBake(int argc, char** argv) {
     VrmlBakeOptions vo;
     vo.loop = args.has("--loop");
     vo.compact = args.has("--compact");
+    vo.parts = parts;
     vo.tolerance = tolerance;
     VrmlBakeReport report;
     auto scene = bakeToVrml(*in.rig, tl, vo, &report, sink);
@@ -110,8 +122,10 @@ int runBake(int argc, char** argv) {
                  out.c_str(), text.size());
     // The moving meshes' parts (docs/vrml-bake.md, "Moving parts"), one line per part.
     if (!args.has("--quiet"))
-      for (const VrmlBakeReport::Part& p : report.parts)
-        std::fprintf(stderr, "  %s: %zu points, %zu keys, %zu normal keys\n", p.mesh.c_str(), p.points, p.keys, p.normal_keys);
+      for (const VrmlBakeReport::Part& p : report.parts) {
+        if (p.whole) std::fprintf(stderr, "  %s: whole, %zu points, %zu keys, the browser's normals\n", p.mesh.c_str(), p.points, p.keys);
+        else std::fprintf(stderr, "  %s: %zu points, %zu keys, %zu normal keys\n", p.mesh.c_str(), p.points, p.keys, p.normal_keys);
+      }
     return kExitOk;
   }
 #if IFACE_HAVE_GLTF

@@ -238,9 +238,15 @@ struct PartPoint {
   std::vector<std::size_t> candidates;
 };
 
-TEST_F(BakeWrl, PartsPlayTheRigWithinToleranceWithoutCracks) {
-  std::string out = dir_ + "/p.wrl";
-  auto r = test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + out + " --loop");
+// Both ways of writing the moving meshes: the default, which splits the skin and keeps the lips,
+// teeth and eyelids whole (smaller so), and `--parts split`, which splits all of them.
+class BakeWrlParts : public BakeWrl, public ::testing::WithParamInterface<const char*> {};
+INSTANTIATE_TEST_SUITE_P(Forms, BakeWrlParts, ::testing::Values("smaller", "split"));
+
+TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
+  const std::string form = GetParam();
+  std::string out = dir_ + "/p-" + form + ".wrl";
+  auto r = test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + out + " --loop --parts " + form);
   ASSERT_EQ(r.status, 0) << r.err;
   DiagnosticSink sink;
   auto rig = FaceRig::load(dir_ + "/head.rig", sink);
@@ -262,7 +268,7 @@ TEST_F(BakeWrl, PartsPlayTheRigWithinToleranceWithoutCracks) {
 
   // Per moving rig mesh: its part points, and its canonical faces (for the normals).
   std::map<std::size_t, std::vector<PartPoint>> parts;
-  std::size_t split_meshes = 0;
+  std::size_t split_meshes = 0, whole_meshes = 0;
   for (std::size_t m = 0; m < rig->meshes().size(); ++m) {
     const RigMesh& mesh = rig->meshes()[m];
     if (mesh.is_normal) continue;
@@ -272,8 +278,9 @@ TEST_F(BakeWrl, PartsPlayTheRigWithinToleranceWithoutCracks) {
           (kv.first == mesh.key || kv.second->def_name.rfind("IFACE_" + mesh.key + "_part", 0) == 0))
         coords.push_back(kv.first);
     ASSERT_FALSE(coords.empty()) << mesh.key;
-    if (coords.size() == 1) continue;  // not split: a still mesh
-    ++split_meshes;
+    const bool driven = routed.count(keys.by_key.at(coords[0])->def_name.empty() ? coords[0] : keys.by_key.at(coords[0])->def_name) > 0;
+    if (coords.size() == 1 && !driven) continue;  // a still mesh
+    ++(coords.size() == 1 ? whole_meshes : split_meshes);
     std::vector<bool> covered(mesh.points.size(), false);
     std::size_t moving_points = 0, points = 0;
     for (const std::string& ck : coords) {
@@ -297,7 +304,12 @@ TEST_F(BakeWrl, PartsPlayTheRigWithinToleranceWithoutCracks) {
       EXPECT_LT(moving_points, points * 3 / 4) << moving_points << " of " << points;
     }
   }
-  EXPECT_GE(split_meshes, 4u);
+  if (form == "split") {
+    EXPECT_GE(split_meshes, 6u);  // the skin, the upper lip and the four eyelids in parts
+  } else {
+    EXPECT_GE(split_meshes, 1u);  // the skin
+    EXPECT_GE(whole_meshes, 4u);  // the lips, the teeth and the upper eyelids at least
+  }
   // Coincident points: the one whose pose the part point follows at three frames where they differ.
   {
     std::vector<std::unique_ptr<Scene>> at;
@@ -398,7 +410,10 @@ TEST_F(BakeWrl, PartsPlayTheRigWithinToleranceWithoutCracks) {
       for (const auto& [ck, to_rig] : rig_of) {
         const Node* ifs = face_set.at(ck);
         const Node* normal = ifs->child("normal");
-        ASSERT_TRUE(normal) << ck;
+        if (!normal) {  // a whole mesh: the browser makes its normals
+          EXPECT_EQ(rig_of.size(), 1u) << ck;
+          continue;
+        }
         const auto& nv = normal->value("vector").floats();
         const auto& ni = ifs->value("normalIndex").ints();
         const auto part_faces = splitFaces(ifs->value("coordIndex").ints());

@@ -169,7 +169,9 @@ TEST(VrmlBake, MovingMeshSplitIntoPartsByHand) {
   tl.frames = 3;
   tl.weights = {0, 1, 0.5f};
   VrmlBakeReport report;
-  auto scene = bakeToVrml(*rig, tl, VrmlBakeOptions{}, &report, sink);
+  VrmlBakeOptions o;
+  o.parts = VrmlBakeOptions::MeshParts::kSplit;  // so small a mesh is smaller whole (below)
+  auto scene = bakeToVrml(*rig, tl, o, &report, sink);
   ASSERT_TRUE(scene) << sink.formatAll();
   ASSERT_EQ(report.parts.size(), 3u) << writeVrml(*scene);
   // The parts' face sets, in the order written: the mesh's own (first), then the new Shapes.
@@ -244,6 +246,81 @@ TEST(VrmlBake, MovingMeshSplitIntoPartsByHand) {
   EXPECT_NEAR(nv[per_key + 3 * k7], -r6, 0.0006);
   EXPECT_NEAR(nv[per_key + 3 * k7 + 1], r6, 0.0006);
   EXPECT_NEAR(nv[per_key + 3 * k7 + 2], 2 * r6, 0.0006);
+}
+
+// A strip of `quads` unit quads along x (points i and i + quads + 1 at x = i, y = 0 and 1); the
+// expression lifts the first `lifted` points of the y = 0 row, point i by (i + 1) / lifted in z.
+std::string longStrip(int quads, int lifted, bool lift) {
+  std::string pts, idx;
+  for (int row = 0; row < 2; ++row)
+    for (int i = 0; i <= quads; ++i) {
+      const double z = lift && row == 0 && i < lifted ? static_cast<double>(i + 1) / lifted : 0;
+      pts += std::to_string(i) + " " + std::to_string(row) + " " + std::to_string(z) + ", ";
+    }
+  for (int i = 0; i < quads; ++i) {
+    const int a = i, b = i + 1, c = i + 1 + quads + 1, d = i + quads + 1;
+    idx += std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + " " + std::to_string(d) + " -1 ";
+  }
+  return "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord DEF Mesh Coordinate { point [ " + pts +
+         "] } coordIndex [ " + idx + "] creaseAngle 3 } }\n";
+}
+
+// The bake of that strip over 21 frames, the lift's weight 0, 1, 0, 1, ... (a corner at every
+// frame, so every frame is a key), each way of handling its parts: {report, written text}.
+std::pair<VrmlBakeReport, std::string> bakeStrip(int quads, int lifted, VrmlBakeOptions::MeshParts parts) {
+  std::vector<test::Parsed> keep;
+  DiagnosticSink sink;
+  keep.push_back(test::parse(longStrip(quads, lifted, false), {}, "canonical.wrl"));
+  keep.push_back(test::parse(longStrip(quads, lifted, true), {}, "lift.wrl"));
+  auto rig = FaceRig::extract(*keep[0].scene, {"lift"}, {keep[1].scene.get()}, ExtractOptions{}, sink);
+  EXPECT_TRUE(rig) << sink.formatAll();
+  if (!rig) return {};
+  anim::WeightTimeline tl;
+  tl.names = {"lift"};
+  tl.fps = 10;
+  tl.frames = 21;
+  for (int f = 0; f < 21; ++f) tl.weights.push_back(static_cast<float>(f % 2));
+  VrmlBakeReport report;
+  VrmlBakeOptions o;
+  o.parts = parts;
+  auto scene = bakeToVrml(*rig, tl, o, &report, sink);
+  EXPECT_TRUE(scene) << sink.formatAll();
+  if (!scene) return {};
+  WriteOptions wo;
+  wo.pack_numbers = true;
+  return {report, writeVrml(*scene, wo)};
+}
+
+// The default keeps a mesh whole when that writes less than its parts, and splits it when the
+// parts write less: checked against the sizes of both forms actually written. A strip whose every
+// quad moves or borders a moving one is smaller whole (no Normal nodes, no seam points written
+// twice); a long strip with one moving corner is smaller split (the still quads written once).
+TEST(VrmlBake, MeshesAreSplitOnlyWhereThePartsAreSmaller) {
+  using MP = VrmlBakeOptions::MeshParts;
+  {
+    auto [chosen, text] = bakeStrip(3, 4, MP::kSmaller);
+    auto [split_report, split_text] = bakeStrip(3, 4, MP::kSplit);
+    auto [whole_report, whole_text] = bakeStrip(3, 4, MP::kWhole);
+    ASSERT_EQ(chosen.parts.size(), 1u);
+    EXPECT_TRUE(chosen.parts[0].whole);
+    EXPECT_EQ(chosen.parts[0].points, 8u);
+    EXPECT_EQ(chosen.parts[0].keys, 21u);
+    EXPECT_EQ(text, whole_text);
+    EXPECT_LT(text.size(), split_text.size());
+    // Whole, the browser makes the normals: no Normal node is written.
+    EXPECT_EQ(text.find("Normal"), std::string::npos) << text;
+    EXPECT_NE(split_text.find("NormalInterpolator"), std::string::npos);
+  }
+  {
+    auto [chosen, text] = bakeStrip(60, 1, MP::kSmaller);
+    auto [split_report, split_text] = bakeStrip(60, 1, MP::kSplit);
+    auto [whole_report, whole_text] = bakeStrip(60, 1, MP::kWhole);
+    EXPECT_GT(chosen.parts.size(), 1u);
+    EXPECT_EQ(text, split_text);
+    EXPECT_LT(text.size(), whole_text.size());
+    ASSERT_EQ(whole_report.parts.size(), 1u);
+    EXPECT_EQ(whole_report.parts[0].points, 122u);
+  }
 }
 
 // The bake stage itself, on the same face with the Transform's centre at (1, 0, 0): what both
