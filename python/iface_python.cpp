@@ -696,18 +696,23 @@ PYBIND11_MODULE(iface, m) {
 
   m.def(
       "bake_wrl",
-      [](const FaceRig& rig, const py::object& weights, double fps, bool loop, bool compact) {
+      [](const FaceRig& rig, const py::object& weights, double fps, bool loop, bool compact, const std::string& parts) {
         anim::WeightTimeline tl = timelineFrom(rig, weights, fps);
         VrmlBakeOptions o;
         o.loop = loop;
         o.compact = compact;
+        if (parts == "split") o.parts = VrmlBakeOptions::MeshParts::kSplit;
+        else if (parts == "whole") o.parts = VrmlBakeOptions::MeshParts::kWhole;
+        else if (parts != "smaller") raise("parts must be 'smaller', 'split' or 'whole', not '" + parts + "'");
         DiagnosticSink sink;
         auto scene = bakeToVrml(rig, tl, o, nullptr, sink);
         if (!scene) raise("the bake failed", sink);
         return py::bytes(writeVrml(*scene));
       },
       py::arg("rig"), py::arg("weights"), py::arg("fps") = 30.0, py::arg("loop") = false, py::arg("compact") = false,
-      "The animation (a (frames, expressions) weight array at fps) baked into VRML97 interpolators: .wrl bytes");
+      py::arg("parts") = "smaller",
+      "The animation (a (frames, expressions) weight array at fps) baked into VRML97 interpolators: .wrl bytes. "
+      "parts: moving meshes split where smaller, wherever possible ('split') or never ('whole'), as iface bake --parts");
 #ifdef IFACE_HAVE_GLTF
   m.def(
       "bake_glb",

@@ -178,6 +178,15 @@ def test_bake_wrl(iface, tiny_rig):
     np.testing.assert_allclose(kv[-1][0], [0, -0.5, 0], atol=1e-6)
     with pytest.raises(iface.Error):
         iface.bake_wrl(tiny_rig, np.zeros((3, 2)), fps=2)
+    # Every way of writing the moving mesh plays the same points; only the split writes normals.
+    whole = iface.parse(iface.bake_wrl(tiny_rig, weights, fps=2, parts="whole").decode(), "whole.wrl")
+    split = iface.parse(iface.bake_wrl(tiny_rig, weights, fps=2, parts="split").decode(), "split.wrl")
+    assert whole.ok and split.ok
+    assert not whole.nodes("NormalInterpolator") and not whole.nodes("Normal")
+    assert split.nodes("Normal")
+    np.testing.assert_allclose(whole.nodes("CoordinateInterpolator")[0]["keyValue"], ci["keyValue"], atol=1e-6)
+    with pytest.raises(iface.Error):
+        iface.bake_wrl(tiny_rig, weights, fps=2, parts="some")
 
 
 def glb_parts(data):
