@@ -195,14 +195,6 @@ class VrmlBaker {
     const std::vector<std::uint32_t>& idx = morph.moved;
     Node* coord = keys_.by_key.at(mesh.key);
     const std::vector<float>& track = morph.points.values;
-    if (report_) {
-      VrmlBakeReport::Part rp;
-      rp.mesh = mesh.key;
-      rp.points = mesh.points.size();
-      rp.keys = kept.size();
-      rp.whole = true;
-      report_->parts.push_back(rp);
-    }
     // Key values are the whole point arrays (clause 6.14), the unmoved points included.
     std::vector<float> values;
     values.reserve(kept.size() * mesh.points.size() * 3);
@@ -220,6 +212,15 @@ class VrmlBaker {
       Node* normal = ifs->child("normal");
       Node* ni = interpolator("NormalInterpolator", "IFACE_" + nameFor(keys_.key_of.at(normal)) + "_anim", kept, nv);
       route(ni, "value_changed", normal, "set_vector");
+    }
+    if (report_) {
+      VrmlBakeReport::Part rp;
+      rp.mesh = mesh.key;
+      rp.points = mesh.points.size();
+      rp.keys = kept.size();
+      rp.normal_keys = normal_tracks_.empty() ? 0 : kept.size();
+      rp.whole = true;
+      report_->parts.push_back(rp);
     }
     normal_tracks_.clear();
   }

@@ -49,7 +49,8 @@ struct VrmlBakeReport {
     std::size_t points = 0;       // its points (the seam points counted in every part holding them)
     std::size_t keys = 0;         // of its CoordinateInterpolator; 0: the part never moves
     std::size_t normal_keys = 0;  // of its NormalInterpolator; 0: its normals never change
-    bool whole = false;           // the mesh kept whole (one part, the browser's normals)
+    bool whole = false;           // the mesh kept whole (one part; the browser's normals unless the
+                                  // face set has its own, which then follow at normal_keys)
   };
   std::vector<Part> parts;
 };

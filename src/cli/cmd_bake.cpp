@@ -124,7 +124,9 @@ int runBake(int argc, char** argv) {
     // The moving meshes' parts (docs/vrml-bake.md, "Moving parts"), one line per part.
     if (!args.has("--quiet"))
       for (const VrmlBakeReport::Part& p : report.parts) {
-        if (p.whole) std::fprintf(stderr, "  %s: whole, %zu points, %zu keys, the browser's normals\n", p.mesh.c_str(), p.points, p.keys);
+        if (p.whole)
+          std::fprintf(stderr, "  %s: whole, %zu points, %zu keys, %s\n", p.mesh.c_str(), p.points, p.keys,
+                       p.normal_keys ? "its own normals at the same keys" : "the browser's normals");
         else std::fprintf(stderr, "  %s: %zu points, %zu keys, %zu normal keys\n", p.mesh.c_str(), p.points, p.keys, p.normal_keys);
       }
     return kExitOk;

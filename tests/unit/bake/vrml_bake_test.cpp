@@ -107,6 +107,13 @@ TEST(VrmlBake, InterpolatorsByHand) {
   const double r2 = 1 / std::sqrt(2.0), r5 = 1 / std::sqrt(1.25);
   std::vector<double> want = {0, 0, 1, 0, -r2, r2, 0, -0.5 * r5, r5};
   for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(nv[i], want[i], 1e-6) << i;
+  // Reported as one whole mesh (a face set with normals of its own is not split), its normals at
+  // the points' three keys.
+  ASSERT_EQ(b->report.parts.size(), 1u);
+  EXPECT_TRUE(b->report.parts[0].whole);
+  EXPECT_EQ(b->report.parts[0].points, 3u);
+  EXPECT_EQ(b->report.parts[0].keys, 3u);
+  EXPECT_EQ(b->report.parts[0].normal_keys, 3u);
 
   // The turn: 0 until frame 1, then 90 degrees about Z at frame 2.
   const Node* oi = b->def("IFACE_Head_rotation");
