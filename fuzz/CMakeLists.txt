@@ -22,6 +22,10 @@ iface_add_fuzzer(fuzz_tri iface_tri)
 iface_add_fuzzer(fuzz_render iface_render iface_vrml97)
 if(IFACE_WITH_GLTF)
   iface_add_fuzzer(fuzz_gltf iface_gltf iface_vrml97)
+  iface_add_fuzzer(fuzz_bake iface_vrml_bake iface_gltf)
+  target_compile_definitions(fuzz_bake PRIVATE IFACE_HAVE_GLTF=1)
+else()
+  iface_add_fuzzer(fuzz_bake iface_vrml_bake)
 endif()
 
 # The generated seeds (a small rig, a small TRI head, the sample animation files).

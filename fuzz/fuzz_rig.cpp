@@ -4,36 +4,20 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include <zlib.h>
-
+#include "fuzz/rig_input.h"
 #include "iface/rig/morph.h"
 #include "iface/rig/rig.h"
 
 namespace {
-
-// The input as it is, and, when it ends in a CRC section (the tag "CRC ", its 12-byte header rest
-// and 4 bytes), again with that CRC made right: nearly every mutant would stop at the integrity
-// check otherwise, and the sections behind it would be searched only through the seeds.
 void readRig(std::string_view bytes);
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::string_view bytes(reinterpret_cast<const char*>(data), size);
-  readRig(bytes);
-  constexpr std::size_t kCrcSection = 20;  // Unit: bytes (tag, flags, size, the CRC itself)
-  if (size >= 16 + kCrcSection && bytes.compare(size - kCrcSection, 4, "CRC ") == 0) {
-    std::string fixed(bytes);
-    const auto crc = static_cast<std::uint32_t>(
-        crc32(0L, reinterpret_cast<const Bytef*>(fixed.data()), static_cast<uInt>(size - kCrcSection)));
-    std::memcpy(fixed.data() + size - 4, &crc, 4);
-    readRig(fixed);
-  }
+  iface::fuzz::eachRigInput(data, size, readRig);
   return 0;
 }
 

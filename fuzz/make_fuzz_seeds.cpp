@@ -1,6 +1,6 @@
 // Writes the generated seed inputs of the fuzz targets into DIR/<grammar>/ (scripts/fuzz runs it):
-// a small rig extracted from a two-pose face (with a colour delta), a small TRI head with one morph of each kind, and
-// the sample animation files. Seeds only steer the fuzzer; no test compares against them.
+// a small rig extracted from a two-pose face (with a colour delta), a rig of a strip the VRML bake
+// splits, a small TRI head with one morph of each kind, and the sample animation files. Seeds only steer the fuzzer; no test compares against them.
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -36,6 +36,23 @@ std::string face(float lift, float turn) {
          // The lift also reddens one vertex: a colour delta, so the seed has a COLR section.
          "      color DEF SkinColors Color { color [ 0.5 0.5 0.5, 0.5 0.5 0.5, " + (lift > 0 ? "0.8 0.4 0.4" : "0.5 0.5 0.5") +
          ", 0.5 0.5 0.5 ] }\n      coordIndex [ 0 1 2 -1 0 2 3 -1 ] } } ] }\n";
+}
+
+// A strip of 12 quads along x with per-point colours and texture coordinates; `lift` raises its
+// first two bottom points: a mesh the plain VRML bake splits into parts (docs/vrml-bake.md).
+std::string strip(float lift) {
+  std::string pts, cols, uvs, idx;
+  for (int row = 0; row < 2; ++row)
+    for (int i = 0; i <= 12; ++i) {
+      pts += std::to_string(i) + " " + std::to_string(row) + " " + std::to_string(row == 0 && i < 2 ? lift : 0.0f) + ", ";
+      cols += row == 0 && i < 2 && lift > 0 ? "0.9 0.3 0.3, " : "0.5 0.5 0.5, ";
+      uvs += std::to_string(i / 12.0) + " " + std::to_string(row) + ", ";
+    }
+  for (int i = 0; i < 12; ++i)
+    idx += std::to_string(i) + " " + std::to_string(i + 1) + " " + std::to_string(i + 14) + " " + std::to_string(i + 13) + " -1 ";
+  return "#VRML V2.0 utf8\nDEF Strip Shape { appearance Appearance { material Material { } } geometry IndexedFaceSet {\n"
+         "  coord DEF StripCoord Coordinate { point [ " + pts + "] }\n  color DEF StripColors Color { color [ " + cols +
+         "] }\n  texCoord TextureCoordinate { point [ " + uvs + "] }\n  coordIndex [ " + idx + "] creaseAngle 1 } }\n";
 }
 
 // FRTRI003 (docs/facegen-tri.md): 4 vertices, 1 triangle, 1 quad, uvs, one difference morph and
@@ -84,6 +101,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   put(dir / "rig" / "small.rig", rig->toBytes());
+  auto flat = parseVrml(strip(0), "strip.wrl", po, sink);
+  auto raised = parseVrml(strip(0.7f), "raise.wrl", po, sink);
+  auto strip_rig = FaceRig::extract(*flat, {"raise"}, {raised.get()}, {}, sink);
+  if (!strip_rig) {
+    for (const auto& d : sink.diagnostics()) std::fprintf(stderr, "%s\n", formatDiagnostic(d).c_str());
+    return 1;
+  }
+  put(dir / "rig" / "strip.rig", strip_rig->toBytes());
   put(dir / "tri" / "small.tri", tri());
   put(dir / "vrml" / "face.wrl", face(0.25f, 0.1f));
   put(dir / "vrml" / "geometry.wrl",
