@@ -25,7 +25,7 @@ target_compile_definitions(rig_bench PRIVATE IFACE_BINARY_DIR="${CMAKE_BINARY_DI
 add_dependencies(rig_bench iface)
 
 iface_add_bench(bake_bench bake_bench.cpp)
-target_link_libraries(bake_bench PRIVATE iface_gltf iface_anim_parsers)
+target_link_libraries(bake_bench PRIVATE iface_gltf iface_vrml_bake iface_anim_parsers)
 target_compile_definitions(bake_bench PRIVATE IFACE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(bake_bench iface)
 

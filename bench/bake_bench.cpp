@@ -3,7 +3,8 @@
 // stored in full, as exporters without sparse accessors write it), both measured in this run.
 // The faces: the project's sample head (the demo) and Jane (../shared/faces/facegen, with the BLE of
 // samples/facegen/jane-ble.txt) when present; each plain and with --meshopt, as ratios to the
-// dense-morph export of the same animation.
+// dense-morph export of the same animation; and the VRML97 bakes of the same animation (plain,
+// all split, compact) against the same export.
 //
 // usage: bake_bench [--shared DIR] [--runs N]
 #include <algorithm>
@@ -13,6 +14,9 @@
 
 #include "bench_support.h"
 #include "exporters/gltf/gltf.h"
+#include "exporters/vrml/bake.h"
+#include "exporters/vrml/writer.h"
+#include "iface/base/file_io.h"
 #include "iface/anim/timeline.h"
 #include "parsers/anim/load.h"
 
@@ -105,6 +109,37 @@ int main(int argc, char** argv) {
                   report.morph_targets, report.sparse_targets, report.keys_before, report.keys_after, bake_s * 1e3,
                   bake_s / dense_s);
       (meshopt ? meshopt_out : plain_out) = out;
+    }
+    // The VRML97 bakes of the same timeline (docs/vrml-bake.md): the plain form with moving meshes
+    // split where smaller (the default) and everywhere the split allows, its gzip, and the compact
+    // form, as ratios to the same dense-morph export.
+    {
+      WriteOptions wo;
+      wo.pack_numbers = true;
+      struct Form {
+        const char* name;
+        VrmlBakeOptions::MeshParts parts;
+        bool compact;
+      };
+      for (const Form& form : {Form{".wrl plain", VrmlBakeOptions::MeshParts::kSmaller, false},
+                               Form{".wrl --parts split", VrmlBakeOptions::MeshParts::kSplit, false},
+                               Form{".wrl --compact", VrmlBakeOptions::MeshParts::kSmaller, true}}) {
+        VrmlBakeOptions vo;
+        vo.loop = true;
+        vo.parts = form.parts;
+        vo.compact = form.compact;
+        std::string text;
+        VrmlBakeReport report;
+        double vrml_s = bench::bestOf(std::min(runs, 3), [&] {
+          DiagnosticSink s;
+          report = {};
+          auto scene = bakeToVrml(*rig, tl, vo, &report, s);
+          text = scene ? writeVrml(*scene, wo) : std::string();
+        });
+        std::printf("  %-18s %.3f MB = %.3f x the dense-morph export (.gz %.3f MB); %zu interpolators, %zu keys; %.1f ms\n",
+                    form.name, text.size() / 1e6, static_cast<double>(text.size()) / dense.size(),
+                    form.compact ? 0.0 : gzipCompress(text).size() / 1e6, report.interpolators, report.keys, vrml_s * 1e3);
+      }
     }
     // The size reference: gltfpack -cc (meshoptimizer's own packer, its default 14-bit positions
     // and 8-bit normals) on the plain file of the same animation.

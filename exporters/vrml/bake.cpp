@@ -331,20 +331,25 @@ class VrmlBaker {
     if (!shape) return false;
     Holder holder = holderOf(shape);
     if (!holder.found) return false;
-    // What the split carries over: per-vertex colours and texture coordinates indexed by
-    // coordIndex; the normals are made here. Other indexings keep the whole mesh.
+    // What the split carries over: per-vertex colours indexed by coordIndex, texture coordinates
+    // indexed by coordIndex or by a texCoordIndex of their own (clause 6.23: the same faces, one
+    // index per corner; a FaceGen head's seams); the normals are made here. Other indexings keep
+    // the whole mesh.
     Node* color = ifs->child("color");
     Node* tex = ifs->child("texCoord");
-    if (ifs->child("normal") || !ifs->value("colorIndex").ints().empty() || !ifs->value("texCoordIndex").ints().empty() ||
-        !ifs->value("normalIndex").ints().empty() || (color && !ifs->value("colorPerVertex").asBool()))
+    if (ifs->child("normal") || !ifs->value("colorIndex").ints().empty() || !ifs->value("normalIndex").ints().empty() ||
+        (color && !ifs->value("colorPerVertex").asBool()))
       return false;
+    const std::vector<std::vector<std::int32_t>> tex_faces =
+        tex ? splitFaces(ifs->value("texCoordIndex").ints()) : std::vector<std::vector<std::int32_t>>{};
+    if (!tex && !ifs->value("texCoordIndex").ints().empty()) return false;
     const std::size_t n = mesh.points.size();
     // Copies: the first part's nodes are the mesh's own, rewritten below.
     const std::vector<float> all_colors = color ? color->value("color").floats() : std::vector<float>{};
     const std::vector<float> all_uvs = tex ? tex->value("point").floats() : std::vector<float>{};
     const std::vector<float>* colors = color ? &all_colors : nullptr;
     const std::vector<float>* uvs = tex ? &all_uvs : nullptr;
-    if ((colors && colors->size() < 3 * n) || (uvs && uvs->size() < 2 * n)) return false;
+    if ((colors && colors->size() < 3 * n) || (uvs && tex_faces.empty() && uvs->size() < 2 * n)) return false;
     // The first part rewrites the mesh's own Color and TextureCoordinate: not when another face
     // set uses them too, or when the rig changes one of these nodes' fields (its interpolator
     // would send whole-mesh values).
@@ -358,6 +363,25 @@ class VrmlBaker {
     for (const auto& f : faces)
       for (std::int32_t i : f)
         if (i < 0 || static_cast<std::size_t>(i) >= n) return false;
+    if (!tex_faces.empty()) {
+      // The same faces corner for corner, short ones (dropped by splitFaces) included.
+      auto sizes = [](const std::vector<std::int32_t>& ix) {
+        std::vector<std::size_t> out{0};
+        for (std::int32_t i : ix) {
+          if (i < 0) out.push_back(0);
+          else ++out.back();
+        }
+        if (out.back() == 0) out.pop_back();
+        return out;
+      };
+      if (sizes(ifs->value("texCoordIndex").ints()) != sizes(ifs->value("coordIndex").ints())) return false;
+      if (tex_faces.size() != faces.size()) return false;
+      for (std::size_t fi = 0; fi < faces.size(); ++fi) {
+        if (tex_faces[fi].size() != faces[fi].size()) return false;
+        for (std::int32_t t : tex_faces[fi])
+          if (t < 0 || 2 * static_cast<std::size_t>(t) + 1 >= all_uvs.size()) return false;
+      }
+    }
     if (cornerNormals(*ifs, mesh.points).empty()) return false;
 
     // 1. Each moving point's own keys (within the reduction tolerance) and its values there,
@@ -642,7 +666,7 @@ class VrmlBaker {
         local[v] = static_cast<std::int32_t>(k);
         pts.insert(pts.end(), {still[v].x, still[v].y, still[v].z});
         if (colors) cols.insert(cols.end(), colors->begin() + 3 * v, colors->begin() + 3 * v + 3);
-        if (uvs) tcs.insert(tcs.end(), uvs->begin() + 2 * v, uvs->begin() + 2 * v + 2);
+        if (uvs && tex_faces.empty()) tcs.insert(tcs.end(), uvs->begin() + 2 * v, uvs->begin() + 2 * v + 2);
       }
       std::vector<std::int32_t> ci, ni;
       std::size_t corner = 0;
@@ -661,6 +685,20 @@ class VrmlBaker {
         // colors() drives each part's copy of the colours the rig changes (the moving cheeks
         // blush too), by the mesh's point indices each part holds.
         color_parts_[color].push_back({part_color, pt.points});
+      }
+      if (part_tex && !tex_faces.empty()) {
+        // The part's own texture coordinates: those its corners use, in the order first used.
+        std::map<std::int32_t, std::int32_t> tlocal;
+        std::vector<std::int32_t> ti;
+        for (std::size_t fi : part_faces[p]) {
+          for (std::int32_t t : tex_faces[fi]) {
+            auto [it, fresh] = tlocal.try_emplace(t, static_cast<std::int32_t>(tlocal.size()));
+            if (fresh) tcs.insert(tcs.end(), all_uvs.begin() + 2 * t, all_uvs.begin() + 2 * t + 2);
+            ti.push_back(it->second);
+          }
+          ti.push_back(-1);
+        }
+        face_set->set("texCoordIndex", FieldValue::ofInts(FieldType::MFInt32, ti));
       }
       if (part_tex) part_tex->set("point", FieldValue::ofFloats(FieldType::MFVec2f, tcs));
       std::vector<float> nv0;

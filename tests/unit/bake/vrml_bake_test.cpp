@@ -3,11 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
 #include "exporters/vrml/bake.h"
 #include "exporters/vrml/writer.h"
+#include "iface/geom/mesh.h"
 #include "iface/rig/rig.h"
 #include "unit/vrml97/helpers.h"
 
@@ -253,6 +255,72 @@ TEST(VrmlBake, MovingMeshSplitIntoPartsByHand) {
   EXPECT_NEAR(nv[per_key + 3 * k7], -r6, 0.0006);
   EXPECT_NEAR(nv[per_key + 3 * k7 + 1], r6, 0.0006);
   EXPECT_NEAR(nv[per_key + 3 * k7 + 2], 2 * r6, 0.0006);
+}
+
+// The strip of MovingMeshSplitIntoPartsByHand with texture coordinates of its own per corner
+// (texCoordIndex, as a FaceGen head's seams have): corner c of quad q at (q + 0.1 c, 0.5).
+std::string texturedStrip(const std::string& z3) {
+  std::string uv, ti;
+  for (int q = 0; q < 3; ++q) {
+    for (int c = 0; c < 4; ++c) {
+      uv += std::to_string(q + 0.1 * c) + " 0.5, ";
+      ti += std::to_string(4 * q + c) + " ";
+    }
+    ti += "-1 ";
+  }
+  std::string s = strip(z3);
+  const std::string at = "creaseAngle 3";
+  return s.replace(s.find(at), at.size(), at + " texCoord TextureCoordinate { point [ " + uv + "] } texCoordIndex [ " + ti + "]");
+}
+
+TEST(VrmlBake, SplitKeepsTexCoordIndexPerCorner) {
+  std::vector<test::Parsed> keep;
+  DiagnosticSink sink;
+  keep.push_back(test::parse(texturedStrip("0"), {}, "canonical.wrl"));
+  keep.push_back(test::parse(texturedStrip("1"), {}, "lift.wrl"));
+  auto rig = FaceRig::extract(*keep[0].scene, {"lift"}, {keep[1].scene.get()}, ExtractOptions{}, sink);
+  ASSERT_TRUE(rig) << sink.formatAll();
+  anim::WeightTimeline tl;
+  tl.names = {"lift"};
+  tl.fps = 10;
+  tl.frames = 3;
+  tl.weights = {0, 1, 0.5f};
+  VrmlBakeReport report;
+  VrmlBakeOptions o;
+  o.parts = VrmlBakeOptions::MeshParts::kSplit;
+  auto scene = bakeToVrml(*rig, tl, o, &report, sink);
+  ASSERT_TRUE(scene) << sink.formatAll();
+  ASSERT_EQ(report.parts.size(), 3u) << writeVrml(*scene);
+  EXPECT_FALSE(report.parts[0].whole);
+  std::vector<int> seen(3, 0);
+  for (const Statement& st : scene->root.statements) {
+    if (st.kind != Statement::Kind::kNode || st.node->type->name != "Shape") continue;
+    const Node* ifs = st.node->child("geometry");
+    const auto& pts = ifs->child("coord")->value("point").floats();
+    const auto& uvs = ifs->child("texCoord")->value("point").floats();
+    const auto faces = splitFaces(ifs->value("coordIndex").ints());
+    const auto tfaces = splitFaces(ifs->value("texCoordIndex").ints());
+    ASSERT_EQ(faces.size(), tfaces.size());
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      ASSERT_EQ(faces[f].size(), 4u);
+      ASSERT_EQ(tfaces[f].size(), 4u);
+      // The quad: the smallest x of its points; its corners in the canonical order q, q+1, q+5, q+4.
+      const auto x = [&](std::size_t c) { return pts[3 * static_cast<std::size_t>(faces[f][c])]; };
+      const auto y = [&](std::size_t c) { return pts[3 * static_cast<std::size_t>(faces[f][c]) + 1]; };
+      const int q = static_cast<int>(std::min({x(0), x(1), x(2), x(3)}));
+      ASSERT_TRUE(q >= 0 && q < 3);
+      ++seen[static_cast<std::size_t>(q)];
+      for (std::size_t c = 0; c < 4; ++c) {
+        const int corner = y(c) == 0 ? (x(c) == static_cast<float>(q) ? 0 : 1) : (x(c) == static_cast<float>(q) ? 3 : 2);
+        EXPECT_EQ(static_cast<std::size_t>(corner), c) << "the face keeps its corner order";
+        const auto t = static_cast<std::size_t>(tfaces[f][c]);
+        ASSERT_LT(2 * t + 1, uvs.size());
+        EXPECT_NEAR(uvs[2 * t], q + 0.1 * corner, 1e-6) << "quad " << q << " corner " << corner;
+        EXPECT_NEAR(uvs[2 * t + 1], 0.5, 1e-6);
+      }
+    }
+  }
+  EXPECT_EQ(seen, (std::vector<int>{1, 1, 1}));  // every quad in exactly one part
 }
 
 // A strip of `quads` unit quads along x (points i and i + quads + 1 at x = i, y = 0 and 1); the
