@@ -165,23 +165,41 @@ std::string strip(const std::string& z3) {
          "  coordIndex [ 0 1 5 4 -1 1 2 6 5 -1 2 3 7 6 -1 ] creaseAngle 3 } }\n";
 }
 
-TEST(VrmlBake, MovingMeshSplitIntoPartsByHand) {
+// A face of one expression, "lift" (the canonical text and the lifted one), baked at 10 fps with
+// the lift's weight at each frame `weights`, its moving meshes written as `parts` asks.
+struct LiftBake {
   std::vector<test::Parsed> keep;
+  std::unique_ptr<FaceRig> rig;
+  std::unique_ptr<Scene> scene;
+  VrmlBakeReport report;
   DiagnosticSink sink;
-  keep.push_back(test::parse(strip("0"), {}, "canonical.wrl"));
-  keep.push_back(test::parse(strip("1"), {}, "lift.wrl"));
-  auto rig = FaceRig::extract(*keep[0].scene, {"lift"}, {keep[1].scene.get()}, ExtractOptions{}, sink);
-  ASSERT_TRUE(rig) << sink.formatAll();
+};
+std::unique_ptr<LiftBake> bakeLift(const std::string& canonical, const std::string& lifted, const std::vector<float>& weights,
+                                   VrmlBakeOptions::MeshParts parts) {
+  auto b = std::make_unique<LiftBake>();
+  b->keep.push_back(test::parse(canonical, {}, "canonical.wrl"));
+  b->keep.push_back(test::parse(lifted, {}, "lift.wrl"));
+  b->rig = FaceRig::extract(*b->keep[0].scene, {"lift"}, {b->keep[1].scene.get()}, ExtractOptions{}, b->sink);
+  EXPECT_TRUE(b->rig) << b->sink.formatAll();
+  if (!b->rig) return b;
   anim::WeightTimeline tl;
   tl.names = {"lift"};
   tl.fps = 10;
-  tl.frames = 3;
-  tl.weights = {0, 1, 0.5f};
-  VrmlBakeReport report;
+  tl.frames = weights.size();
+  tl.weights = weights;
   VrmlBakeOptions o;
-  o.parts = VrmlBakeOptions::MeshParts::kSplit;  // so small a mesh is smaller whole (below)
-  auto scene = bakeToVrml(*rig, tl, o, &report, sink);
-  ASSERT_TRUE(scene) << sink.formatAll();
+  o.parts = parts;
+  b->scene = bakeToVrml(*b->rig, tl, o, &b->report, b->sink);
+  EXPECT_TRUE(b->scene) << b->sink.formatAll();
+  return b;
+}
+
+TEST(VrmlBake, MovingMeshSplitIntoPartsByHand) {
+  // kSplit: so small a mesh is smaller whole (MeshesAreSplitOnlyWhereThePartsAreSmaller).
+  auto b = bakeLift(strip("0"), strip("1"), {0, 1, 0.5f}, VrmlBakeOptions::MeshParts::kSplit);
+  ASSERT_TRUE(b->scene);
+  const Scene* scene = b->scene.get();
+  const VrmlBakeReport& report = b->report;
   ASSERT_EQ(report.parts.size(), 3u) << writeVrml(*scene);
   // The parts' face sets, in the order written: the mesh's own (first), then the new Shapes.
   std::vector<const Node*> sets, appearances;
@@ -274,22 +292,10 @@ std::string texturedStrip(const std::string& z3) {
 }
 
 TEST(VrmlBake, SplitKeepsTexCoordIndexPerCorner) {
-  std::vector<test::Parsed> keep;
-  DiagnosticSink sink;
-  keep.push_back(test::parse(texturedStrip("0"), {}, "canonical.wrl"));
-  keep.push_back(test::parse(texturedStrip("1"), {}, "lift.wrl"));
-  auto rig = FaceRig::extract(*keep[0].scene, {"lift"}, {keep[1].scene.get()}, ExtractOptions{}, sink);
-  ASSERT_TRUE(rig) << sink.formatAll();
-  anim::WeightTimeline tl;
-  tl.names = {"lift"};
-  tl.fps = 10;
-  tl.frames = 3;
-  tl.weights = {0, 1, 0.5f};
-  VrmlBakeReport report;
-  VrmlBakeOptions o;
-  o.parts = VrmlBakeOptions::MeshParts::kSplit;
-  auto scene = bakeToVrml(*rig, tl, o, &report, sink);
-  ASSERT_TRUE(scene) << sink.formatAll();
+  auto b = bakeLift(texturedStrip("0"), texturedStrip("1"), {0, 1, 0.5f}, VrmlBakeOptions::MeshParts::kSplit);
+  ASSERT_TRUE(b->scene);
+  const Scene* scene = b->scene.get();
+  const VrmlBakeReport& report = b->report;
   ASSERT_EQ(report.parts.size(), 3u) << writeVrml(*scene);
   EXPECT_FALSE(report.parts[0].whole);
   std::vector<int> seen(3, 0);
@@ -343,27 +349,13 @@ std::string longStrip(int quads, int lifted, bool lift) {
 // The bake of that strip over 21 frames, the lift's weight 0, 1, 0, 1, ... (a corner at every
 // frame, so every frame is a key), each way of handling its parts: {report, written text}.
 std::pair<VrmlBakeReport, std::string> bakeStrip(int quads, int lifted, VrmlBakeOptions::MeshParts parts) {
-  std::vector<test::Parsed> keep;
-  DiagnosticSink sink;
-  keep.push_back(test::parse(longStrip(quads, lifted, false), {}, "canonical.wrl"));
-  keep.push_back(test::parse(longStrip(quads, lifted, true), {}, "lift.wrl"));
-  auto rig = FaceRig::extract(*keep[0].scene, {"lift"}, {keep[1].scene.get()}, ExtractOptions{}, sink);
-  EXPECT_TRUE(rig) << sink.formatAll();
-  if (!rig) return {};
-  anim::WeightTimeline tl;
-  tl.names = {"lift"};
-  tl.fps = 10;
-  tl.frames = 21;
-  for (int f = 0; f < 21; ++f) tl.weights.push_back(static_cast<float>(f % 2));
-  VrmlBakeReport report;
-  VrmlBakeOptions o;
-  o.parts = parts;
-  auto scene = bakeToVrml(*rig, tl, o, &report, sink);
-  EXPECT_TRUE(scene) << sink.formatAll();
-  if (!scene) return {};
+  std::vector<float> weights;
+  for (int f = 0; f < 21; ++f) weights.push_back(static_cast<float>(f % 2));
+  auto b = bakeLift(longStrip(quads, lifted, false), longStrip(quads, lifted, true), weights, parts);
+  if (!b->scene) return {};
   WriteOptions wo;
   wo.pack_numbers = true;
-  return {report, writeVrml(*scene, wo)};
+  return {b->report, writeVrml(*b->scene, wo)};
 }
 
 // The default keeps a mesh whole when that writes less than its parts, and splits it when the
