@@ -763,20 +763,34 @@ class Parser {
         continue;
       }
       readId();
+      const std::size_t before = n->entries.size();
       parseFieldEntry(n, id, name_at, ctx, depth);
-      flushDeferred(n);
+      flushDeferred(n, before);
     }
     open_nodes_.pop_back();
     return n;
   }
 
-  // Statements read inside one of n's field lists (lenient reads) go after that field.
-  void flushDeferred(Node* n) {
+  // Statements read inside one of n's field lists (lenient reads): a ROUTE goes after that field
+  // (the DEF names it joins may be in the list), a PROTO or EXTERNPROTO before it (`before`: the
+  // entries the node had then), because the nodes after it in the list were read with its type
+  // declared; written after the field, a strict reader would meet them before the declaration.
+  void flushDeferred(Node* n, std::size_t before) {
     if (deferred_.empty()) return;
     std::vector<std::pair<Node*, Statement>> rest;
     for (auto& [owner, st] : deferred_) {
-      if (owner == n) n->inner.emplace_back(static_cast<std::uint32_t>(n->entries.size()), st);
-      else rest.emplace_back(owner, st);
+      if (owner != n) {
+        rest.emplace_back(owner, st);
+        continue;
+      }
+      const bool declares = st.kind == Statement::Kind::kProto;  // PROTO or EXTERNPROTO
+      const std::size_t at = declares ? std::min(before, n->entries.size()) : n->entries.size();
+      // `inner` stays in order of position: a declaration goes before the statements already
+      // placed after the entries it precedes.
+      auto pos = n->inner.end();
+      if (declares)
+        pos = std::find_if(n->inner.begin(), n->inner.end(), [&](const auto& e) { return e.first > at; });
+      n->inner.insert(pos, {static_cast<std::uint32_t>(at), st});
     }
     deferred_.swap(rest);
   }
@@ -1597,10 +1611,12 @@ class Parser {
       if (std::string_view kw = peekId(); kw == "ROUTE" || kw == "PROTO" || kw == "EXTERNPROTO") {
         // Annex A: ROUTE and PROTO statements go between the fields of a node body, not inside a
         // field's [ ] list. One message says so (instead of one per word of the statement); the
-        // statement is read, and a lenient read keeps it as if written after the ']'.
+        // statement is read, and a lenient read keeps it as if written next to the field: a ROUTE
+        // after it, a PROTO before it (flushDeferred).
         std::string what = std::string(kw) + " statement inside the [ ] of field '" + d.name + "'" + ownerLabel(owner);
-        if (lenient()) warning(at, what + ": read as if written after the ']'");
-        else error(at, what + ": move it after `]`");
+        if (lenient())
+          warning(at, what + (kw == "ROUTE" ? ": read as if written after the ']'" : ": read as if written before the field"));
+        else error(at, what + (kw == "ROUTE" ? ": move it after `]`" : ": move it before `" + d.name + "`"));
         Statement st;
         if (parseStatement(ctx, st, depth + 1) && owner && lenient()) deferred_.emplace_back(owner, st);
         continue;

@@ -179,6 +179,36 @@ TEST(Lenient, AProtoInASkippedFieldTakesItsNameAlong) {
   expectWritesBack(p, 1);  // the Group
 }
 
+// A PROTO declared inside a field's [ ] and used further down the same list: the lenient read
+// keeps the declaration before the field, where the nodes after it in the list still see it
+// (found by fuzz_vrml: kept after the ']', the written text used the PROTO before declaring it).
+// The strict read says where it goes. Line 1 is the header.
+TEST(Lenient, AProtoInAListIsKeptBeforeTheField) {
+  const std::string body = "Group { children [\n"
+                           "  PROTO P [ ] { Group { } }\n"
+                           "  P { }\n"
+                           "] }\n";
+  auto strict = test::parse(std::string(test::kHeader) + body);
+  EXPECT_THAT(strict.all(), HasSubstr("3:3: error: PROTO statement inside the [ ] of field 'children' of Group: move it "
+                                      "before `children`"));
+  auto p = lenient(body);
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  EXPECT_THAT(p.all(), HasSubstr("3:3: warning: PROTO statement inside the [ ] of field 'children' of Group: read as if "
+                                 "written before the field"));
+  const std::string text = writeVrml(*p.scene);
+  EXPECT_LT(text.find("PROTO P"), text.find("children")) << text;
+  expectWritesBack(p, 3);  // the Group, the instance of P and the Group of its body
+  // A ROUTE stays after the ']' (the nodes it joins are in the list).
+  auto r = lenient("DEF G Group { children [\n"
+                   "  DEF T TimeSensor { }\n"
+                   "  ROUTE T.isActive TO T.set_enabled\n"
+                   "] }\n");
+  EXPECT_FALSE(r.sink.hasErrors()) << r.all();
+  const std::string rt = writeVrml(*r.scene);
+  EXPECT_GT(rt.find("ROUTE T.isActive"), rt.find("TimeSensor")) << rt;
+  expectWritesBack(r, 2);
+}
+
 // Bad input: clear errors, no crash, no hang.
 TEST(Lenient, SkippedNodeThatNeverCloses) {
   auto p = lenient("Group { children [\n  KbdSensor { keys [ \"a\" \n");
