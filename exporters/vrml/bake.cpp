@@ -340,16 +340,17 @@ class VrmlBaker {
     if (ifs->child("normal") || !ifs->value("colorIndex").ints().empty() || !ifs->value("normalIndex").ints().empty() ||
         (color && !ifs->value("colorPerVertex").asBool()))
       return false;
+    const bool tex_indexed = !ifs->value("texCoordIndex").ints().empty();  // else by coordIndex
+    if (!tex && tex_indexed) return false;
     const std::vector<std::vector<std::int32_t>> tex_faces =
-        tex ? splitFaces(ifs->value("texCoordIndex").ints()) : std::vector<std::vector<std::int32_t>>{};
-    if (!tex && !ifs->value("texCoordIndex").ints().empty()) return false;
+        tex_indexed ? splitFaces(ifs->value("texCoordIndex").ints()) : std::vector<std::vector<std::int32_t>>{};
     const std::size_t n = mesh.points.size();
     // Copies: the first part's nodes are the mesh's own, rewritten below.
     const std::vector<float> all_colors = color ? color->value("color").floats() : std::vector<float>{};
     const std::vector<float> all_uvs = tex ? tex->value("point").floats() : std::vector<float>{};
     const std::vector<float>* colors = color ? &all_colors : nullptr;
     const std::vector<float>* uvs = tex ? &all_uvs : nullptr;
-    if ((colors && colors->size() < 3 * n) || (uvs && tex_faces.empty() && uvs->size() < 2 * n)) return false;
+    if ((colors && colors->size() < 3 * n) || (uvs && !tex_indexed && uvs->size() < 2 * n)) return false;
     // The first part rewrites the mesh's own Color and TextureCoordinate: not when another face
     // set uses them too, or when the rig changes one of these nodes' fields (its interpolator
     // would send whole-mesh values).
@@ -363,7 +364,7 @@ class VrmlBaker {
     for (const auto& f : faces)
       for (std::int32_t i : f)
         if (i < 0 || static_cast<std::size_t>(i) >= n) return false;
-    if (!tex_faces.empty()) {
+    if (tex_indexed) {
       // The same faces corner for corner, short ones (dropped by splitFaces) included.
       auto sizes = [](const std::vector<std::int32_t>& ix) {
         std::vector<std::size_t> out{0};
@@ -666,7 +667,7 @@ class VrmlBaker {
         local[v] = static_cast<std::int32_t>(k);
         pts.insert(pts.end(), {still[v].x, still[v].y, still[v].z});
         if (colors) cols.insert(cols.end(), colors->begin() + 3 * v, colors->begin() + 3 * v + 3);
-        if (uvs && tex_faces.empty()) tcs.insert(tcs.end(), uvs->begin() + 2 * v, uvs->begin() + 2 * v + 2);
+        if (uvs && !tex_indexed) tcs.insert(tcs.end(), uvs->begin() + 2 * v, uvs->begin() + 2 * v + 2);
       }
       std::vector<std::int32_t> ci, ni;
       std::size_t corner = 0;
@@ -686,7 +687,7 @@ class VrmlBaker {
         // blush too), by the mesh's point indices each part holds.
         color_parts_[color].push_back({part_color, pt.points});
       }
-      if (part_tex && !tex_faces.empty()) {
+      if (part_tex && tex_indexed) {
         // The part's own texture coordinates: those its corners use, in the order first used.
         std::map<std::int32_t, std::int32_t> tlocal;
         std::vector<std::int32_t> ti;

@@ -822,7 +822,16 @@ class Parser {
       std::string_view id = peekId();
       if (id == "ROUTE" || id == "PROTO" || id == "EXTERNPROTO") {
         Statement st;
-        parseStatement(ctx, st, depth + 1);
+        if (parseStatement(ctx, st, depth + 1) && st.kind == Statement::Kind::kProto && st.proto) {
+          // A PROTO declared in the skipped body goes with it, and so does its name (as for a
+          // skipped field's [ ]): a later instance is then an unknown node, skipped with a
+          // warning, not a node of a type the written file no longer declares (fuzz_vrml).
+          sink_.warning(st.proto->loc, "PROTO " + st.proto->name + " was written inside the skipped node '" +
+                                           std::string(type_name) + "'; it is dropped");
+          dropped(DroppedItem::Kind::kStatement, "PROTO " + st.proto->name, "", st.proto->loc);
+          auto it = ctx.protos.find(st.proto->name);
+          if (it != ctx.protos.end() && it->second == st.proto) ctx.protos.erase(it);
+        }
         continue;
       }
       readId();

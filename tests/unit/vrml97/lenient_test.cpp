@@ -164,19 +164,35 @@ TEST(Lenient, WhatASkippedFieldHeldGoesWithIt) {
   expectWritesBack(p, 1);  // the Group
 }
 
-// A PROTO declared inside a skipped field goes with the field, and so does its name: a later
-// instance is an unknown node, skipped with a warning (found by fuzz_vrml: the written text used
-// a PROTO it no longer declared). Line 1 is the header.
-TEST(Lenient, AProtoInASkippedFieldTakesItsNameAlong) {
-  auto p = lenient("Group { children [\n"
-                   "  PROTO P [ ] { Group { } }\n"
-                   "}\n"
-                   "P { }\n");
-  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
-  std::string all = p.all();
-  EXPECT_THAT(all, HasSubstr("3:3: warning: PROTO P was written inside the skipped field 'children'; it is dropped"));
-  EXPECT_THAT(all, HasSubstr("5:1: warning: unknown node type 'P': skipped with its body"));
-  expectWritesBack(p, 1);  // the Group
+// A PROTO declared inside a skipped field, or in the body of a node of unknown type, goes with
+// what is skipped, and so does its name: a later instance is an unknown node, skipped with a
+// warning (found twice by fuzz_vrml: the written text used a PROTO it no longer declared).
+// Line 1 is the header.
+TEST(Lenient, AProtoInSomethingSkippedTakesItsNameAlong) {
+  struct Case {
+    const char* body;
+    const char* dropped;  // the PROTO's warning
+    const char* unknown;  // the later instance's
+    std::size_t nodes;    // what is written back
+  };
+  for (const Case& c : {Case{"Group { children [\n"
+                             "  PROTO P [ ] { Group { } }\n"
+                             "}\n"
+                             "P { }\n",
+                             "3:3: warning: PROTO P was written inside the skipped field 'children'; it is dropped",
+                             "5:1: warning: unknown node type 'P': skipped with its body", 1},  // the Group
+                        Case{"Transfkrm {\n"
+                             "  PROTO Red [ ] { Material { diffuseColor 1 0 0 } }\n"
+                             "}\n"
+                             "Shape { appearance Appearance { material Red { } } }\n",
+                             "3:3: warning: PROTO Red was written inside the skipped node 'Transfkrm'; it is dropped",
+                             "5:42: warning: unknown node type 'Red': skipped with its body", 2}}) {  // Shape, Appearance
+    auto p = lenient(c.body);
+    EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+    EXPECT_THAT(p.all(), HasSubstr(c.dropped));
+    EXPECT_THAT(p.all(), HasSubstr(c.unknown));
+    expectWritesBack(p, c.nodes);
+  }
 }
 
 // A PROTO declared inside a field's [ ] and used further down the same list: the lenient read
