@@ -701,9 +701,7 @@ PYBIND11_MODULE(iface, m) {
         VrmlBakeOptions o;
         o.loop = loop;
         o.compact = compact;
-        if (parts == "split") o.parts = VrmlBakeOptions::MeshParts::kSplit;
-        else if (parts == "whole") o.parts = VrmlBakeOptions::MeshParts::kWhole;
-        else if (parts != "smaller") raise("parts must be 'smaller', 'split' or 'whole', not '" + parts + "'");
+        if (!meshPartsNamed(parts, o.parts)) raise("parts must be 'smaller', 'split' or 'whole', not '" + parts + "'");
         DiagnosticSink sink;
         auto scene = bakeToVrml(rig, tl, o, nullptr, sink);
         if (!scene) raise("the bake failed", sink);

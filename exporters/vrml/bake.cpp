@@ -1113,6 +1113,15 @@ class VrmlBaker {
 
 }  // namespace
 
+bool meshPartsNamed(std::string_view name, VrmlBakeOptions::MeshParts& out) {
+  using MP = VrmlBakeOptions::MeshParts;
+  if (name == "smaller") out = MP::kSmaller;
+  else if (name == "split") out = MP::kSplit;
+  else if (name == "whole") out = MP::kWhole;
+  else return false;
+  return true;
+}
+
 BakeContent vrmlBakeContent(const VrmlBakeOptions& opts) {
   BakeContent c;
   c.points = !opts.compact;

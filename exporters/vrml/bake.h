@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "iface/anim/timeline.h"
@@ -34,6 +35,10 @@ struct VrmlBakeOptions {
   // weight curves within tolerance.weight).
   BakeTolerance tolerance;
 };
+
+// The MeshParts an option names ("smaller", "split", "whole"; iface bake --parts, the Python
+// module's parts=); false for any other name.
+bool meshPartsNamed(std::string_view name, VrmlBakeOptions::MeshParts& out);
 
 // What the VRML bake needs from the bake stage: the plain form needs the moved points.
 BakeContent vrmlBakeContent(const VrmlBakeOptions& opts);

@@ -795,6 +795,16 @@ class Parser {
     deferred_.swap(rest);
   }
 
+  // A PROTO declared inside something a lenient read skips (a field's value, a node of unknown
+  // type) goes with it, and so does its name: a later instance is then an unknown node, skipped
+  // with a warning, not a node of a type the written file no longer declares (fuzz_vrml).
+  void dropSkippedProto(ScopeCtx& ctx, const ProtoDecl& proto, const std::string& skipped) {
+    sink_.warning(proto.loc, "PROTO " + proto.name + " was written inside the skipped " + skipped + "; it is dropped");
+    dropped(DroppedItem::Kind::kStatement, "PROTO " + proto.name, "", proto.loc);
+    auto it = ctx.protos.find(proto.name);
+    if (it != ctx.protos.end() && it->second == &proto) ctx.protos.erase(it);
+  }
+
   // The body of a node of unknown type: its fields are unknown too, but the nodes in their values
   // are parsed, so that each unknown node inside is reported at its own position and DEF names
   // inside stay usable. p_ is at '{'.
@@ -823,14 +833,7 @@ class Parser {
       if (id == "ROUTE" || id == "PROTO" || id == "EXTERNPROTO") {
         Statement st;
         if (parseStatement(ctx, st, depth + 1) && st.kind == Statement::Kind::kProto && st.proto) {
-          // A PROTO declared in the skipped body goes with it, and so does its name (as for a
-          // skipped field's [ ]): a later instance is then an unknown node, skipped with a
-          // warning, not a node of a type the written file no longer declares (fuzz_vrml).
-          sink_.warning(st.proto->loc, "PROTO " + st.proto->name + " was written inside the skipped node '" +
-                                           std::string(type_name) + "'; it is dropped");
-          dropped(DroppedItem::Kind::kStatement, "PROTO " + st.proto->name, "", st.proto->loc);
-          auto it = ctx.protos.find(st.proto->name);
-          if (it != ctx.protos.end() && it->second == st.proto) ctx.protos.erase(it);
+          dropSkippedProto(ctx, *st.proto, "node '" + std::string(type_name) + "'");
         }
         continue;
       }
@@ -957,13 +960,7 @@ class Parser {
           sink_.warning(r.loc, text + " was written inside the skipped field '" + d.name + "'; the ROUTE is dropped");
           dropped(DroppedItem::Kind::kRoute, text, "", r.loc);
         } else if (st.kind == Statement::Kind::kProto && st.proto) {
-          sink_.warning(st.proto->loc, "PROTO " + st.proto->name + " was written inside the skipped field '" + d.name +
-                                           "'; it is dropped");
-          dropped(DroppedItem::Kind::kStatement, "PROTO " + st.proto->name, "", st.proto->loc);
-          // And its name goes too: a later instance is then an unknown node, skipped with a
-          // warning, not a node of a type the written file no longer declares.
-          auto it = ctx.protos.find(st.proto->name);
-          if (it != ctx.protos.end() && it->second == st.proto) ctx.protos.erase(it);
+          dropSkippedProto(ctx, *st.proto, "field '" + d.name + "'");
         }
       }
       if (deferred_.size() > deferred_mark) deferred_.resize(deferred_mark);

@@ -80,9 +80,7 @@ int runBake(int argc, char** argv) {
   VrmlBakeOptions::MeshParts parts = VrmlBakeOptions::MeshParts::kSmaller;
   if (args.has("--parts")) {
     const std::string how = args.get("--parts");
-    if (how == "split") parts = VrmlBakeOptions::MeshParts::kSplit;
-    else if (how == "whole") parts = VrmlBakeOptions::MeshParts::kWhole;
-    else if (how != "smaller") return args.usageError("--parts takes smaller, split or whole, not '" + how + "'");
+    if (!meshPartsNamed(how, parts)) return args.usageError("--parts takes smaller, split or whole, not '" + how + "'");
     if (args.has("--compact")) return args.usageError("--parts is for the plain form, not --compact");
   }
 #if IFACE_HAVE_GLTF
