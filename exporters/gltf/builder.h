@@ -56,6 +56,9 @@ struct TransformRecord {
 // One animated field: TimeSensor -> interpolator -> target.field, with the ROUTEs that make it.
 struct AnimTrack {
   const Node* sensor = nullptr;
+  // A ScalarInterpolator between the sensor and the interpolator (sensor fraction -> pace ->
+  // interp's set_fraction, clause 4.10.3's cascade: a baked mesh's pace), or nullptr.
+  const Node* pace = nullptr;
   const Node* interp = nullptr;
   const Node* target = nullptr;
   std::string field;

@@ -77,19 +77,43 @@ void Builder::analyseAnimation(const Scene& s) {
       sensor_started.insert(r->to);
     if (isInterpolator(r->to) && (r->to_event == "set_fraction") && !isTimeSensor(r->from)) script_driven.insert(r->to);
   }
+  // Paces: a ScalarInterpolator that only a TimeSensor drives, feeding the set_fraction of a
+  // CoordinateInterpolator (the paced meshes of a plain bake, docs/vrml-bake.md). The chain is
+  // carried as one track; other interpolators fed by a ScalarInterpolator stay reported below.
+  std::map<const Node*, const Route*> paced;  // interpolator -> the route from its pace
+  for (const Route* r : routes) {
+    if (!r->from || !r->to || !isInterpolator(r->from) || r->from->type->name != "ScalarInterpolator") continue;
+    if (r->from_event != "value_changed" || r->to_event != "set_fraction" || r->to->type->name != "CoordinateInterpolator") continue;
+    if (script_driven.count(r->from)) continue;
+    bool one = true;  // the CoordinateInterpolator has no other driver
+    for (const Route* o : routes)
+      one = one && !(o != r && o->to == r->to && (o->to_event == "set_fraction" || o->to_event == "fraction"));
+    if (one) paced[r->to] = r;
+  }
+  for (const auto& [interp, r] : paced) script_driven.erase(interp);
+  // Each interpolator a sensor drives, directly or through its pace.
+  std::vector<std::pair<const Route*, const Route*>> driven;  // (sensor route, pace route or nullptr)
   for (const Route* r : routes) {
     if (!r->from || !r->to || !isTimeSensor(r->from) || !isInterpolator(r->to)) continue;
     if (r->from_event != "fraction_changed" || r->to_event != "set_fraction") continue;
     if (script_driven.count(r->to)) continue;  // also driven by something else: reported below
+    driven.push_back({r, nullptr});
+    for (const Route* p : from[r->to])
+      if (paced.count(p->to) && paced.at(p->to) == p) driven.push_back({r, p});
+  }
+  for (const auto& [r, via] : driven) {
+    const Node* interp = via ? via->to : r->to;
     // Where the interpolator's value goes.
-    for (const Route* out : from[r->to]) {
+    for (const Route* out : from[interp]) {
       if (out->from_event != "value_changed" && out->from_event != "value") continue;
       AnimTrack t;
       t.sensor = r->from;
-      t.interp = r->to;
+      t.pace = via ? r->to : nullptr;
+      t.interp = interp;
       t.target = out->to;
       t.field = out->to_event.rfind("set_", 0) == 0 ? out->to_event.substr(4) : out->to_event;
       t.routes = {r, out};
+      if (via) t.routes.push_back(via);
       const std::string& it = t.interp->type->name;
       const std::string& nt = t.target->type->builtin ? t.target->type->name : "";
       bool ok = (nt == "Transform" && ((it == "PositionInterpolator" && (t.field == "translation" || t.field == "scale" || t.field == "center")) ||
@@ -101,9 +125,11 @@ void Builder::analyseAnimation(const Scene& s) {
       if (!ok) continue;
       if (nt == "Normal")
         sink.note(t.interp->loc, label(t.interp) + ": the glTF normals are recomputed from the animated points instead");
+      if (t.pace && nt != "Coordinate" && nt != "Normal") continue;
       tracks.push_back(t);
       animated_nodes.insert(t.sensor);
       animated_nodes.insert(t.interp);
+      if (t.pace) animated_nodes.insert(t.pace);
       for (const Route* rr : t.routes) converted_routes.insert(rr);
     }
   }
@@ -435,8 +461,53 @@ void Builder::exportAnimation() {
         }
         // At key k the weights are 1 on target k and 0 elsewhere; LINEAR between two keys mixes the
         // two key shapes exactly as the VRML interpolation does.
-        std::vector<float> times = timesOf(t->interp), w(key.size() * key.size(), 0.0f);
-        for (std::size_t k = 0; k < key.size(); ++k) w[k * key.size() + k] = 1.0f;
+        std::vector<float> times, w;
+        if (t->pace) {
+          // Played at a pace: at each of the pace's keys, and wherever the pace's value crosses
+          // one of the interpolator's keys between two of them, the weights of the two key shapes
+          // around that value. Both interpolations are linear, so LINEAR between these times is
+          // the VRML cascade exactly.
+          const auto& pk = t->pace->value("key").floats();
+          const auto& pv = t->pace->value("keyValue").floats();
+          auto weightsAt = [&](float u) {
+            std::size_t at = w.size();
+            w.resize(at + key.size(), 0.0f);
+            if (u <= key.front()) {
+              w[at] = 1;
+              return;
+            }
+            if (u >= key.back()) {
+              w[at + key.size() - 1] = 1;
+              return;
+            }
+            std::size_t j = static_cast<std::size_t>(std::upper_bound(key.begin(), key.end(), u) - key.begin());
+            const float a = key[j - 1], b = key[j];
+            const float s = b > a ? (u - a) / (b - a) : 1.0f;
+            w[at + j - 1] = 1 - s;
+            w[at + j] = s;
+          };
+          for (std::size_t i = 0; i < pk.size() && i < pv.size(); ++i) {
+            if (i > 0 && pk[i] > pk[i - 1] && pv[i] != pv[i - 1]) {
+              const float lo = std::min(pv[i - 1], pv[i]), hi = std::max(pv[i - 1], pv[i]);
+              std::vector<float> cross;
+              for (float k : key)
+                if (k > lo && k < hi) cross.push_back(k);
+              if (pv[i] < pv[i - 1]) std::reverse(cross.begin(), cross.end());
+              for (float k : cross) {
+                const float f = pk[i - 1] + (k - pv[i - 1]) / (pv[i] - pv[i - 1]) * (pk[i] - pk[i - 1]);
+                times.push_back(static_cast<float>(std::clamp(f, 0.0f, 1.0f) * cycle));
+                weightsAt(k);
+              }
+            }
+            times.push_back(static_cast<float>(std::clamp(pk[i], 0.0f, 1.0f) * cycle));
+            weightsAt(pv[i]);
+          }
+          if (times.empty()) continue;
+        } else {
+          times = timesOf(t->interp);
+          w.assign(key.size() * key.size(), 0.0f);
+          for (std::size_t k = 0; k < key.size(); ++k) w[k * key.size() + k] = 1.0f;
+        }
         int ch = channel(times, w, TINYGLTF_TYPE_SCALAR, morph_nodes[0], "weights");
         for (std::size_t n = 1; n < morph_nodes.size(); ++n) {
           tinygltf::AnimationChannel c = anim.channels[static_cast<std::size_t>(ch)];

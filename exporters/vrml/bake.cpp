@@ -156,9 +156,25 @@ class VrmlBaker {
 
   Node* interpolator(const char* type, const std::string& name, const std::vector<std::size_t>& kept,
                      const std::vector<float>& values) {
+    return interpolator(type, name, kept, values, fractions_, clock_, "fraction_changed");
+  }
+
+  // An interpolator of the mesh being written, keyed at its frames' places along its pace and
+  // driven by the pace's ScalarInterpolator (by the clock when the bake is not paced).
+  Node* pacedInterpolator(const char* type, const std::string& name, const std::vector<std::size_t>& kept,
+                          const std::vector<float>& values) {
+    if (!o_.pace) return interpolator(type, name, kept, values);
+    Node* driver = nullptr;
+    const char* event = nullptr;
+    pacedDriver(driver, event);
+    return interpolator(type, name, kept, values, place_fraction_, driver, event);
+  }
+
+  Node* interpolator(const char* type, const std::string& name, const std::vector<std::size_t>& kept,
+                     const std::vector<float>& values, const std::vector<float>& at, Node* driver, const char* event) {
     Node* n = node(type, name);
     std::vector<float> key;
-    for (std::size_t i : kept) key.push_back(fractions_[i]);
+    for (std::size_t i : kept) key.push_back(at[i]);
     n->set("key", FieldValue::ofFloats(FieldType::MFFloat, key));
     FieldType vt = std::string(type) == "OrientationInterpolator" ? FieldType::MFRotation
                    : std::string(type) == "ScalarInterpolator"    ? FieldType::MFFloat
@@ -166,7 +182,7 @@ class VrmlBaker {
                                                                   : FieldType::MFVec3f;
     n->set("keyValue", FieldValue::ofFloats(vt, values));
     addRoot(n);
-    route(clock_, "fraction_changed", n, "set_fraction");
+    route(driver, event, n, "set_fraction");
     if (report_) {
       ++report_->interpolators;
       report_->keys += kept.size();
@@ -179,17 +195,64 @@ class VrmlBaker {
   void meshes() {
     for (const BakedMorph& morph : baked_.morphs) {
       if (morph.moved.empty()) continue;  // recoloured only (colors())
-      if (!splitMesh(morph)) wholeMesh(morph, wholeKeys(morph));
+      setPace(morph);
+      if (!splitMesh(morph)) wholeMesh(morph, pace_.keys);
     }
   }
 
-  // The frames one interpolator for the whole mesh keeps: all its moving points reduced together.
-  std::vector<std::size_t> wholeKeys(const BakedMorph& morph) const {
-    return reduceLinear(morph.points.values, frames_, morph.points.comps, reductionTolerance());
+  // ---- paced keys (docs/vrml-bake.md, "Paced keys")
+  // A mesh's points move along a path through the poses of its expressions at a pace set by the
+  // weight curves: a smile fading in along an ease curve goes in a straight line at a varying
+  // speed. Keyed in time, each change of speed needs keys of every moving point; keyed along the
+  // path, only its turns do, and one ScalarInterpolator (clock fraction -> place along the path)
+  // carries the speed. The pace is made from all the mesh's moving points (reducePaced); its
+  // keys are the whole mesh's keys, and each point's own keys are pace keys too where they
+  // suffice (reduceOnPace), so the keys of the parts of one mesh coincide and a point shared by
+  // two parts plays the same in both.
+  void setPace(const BakedMorph& morph) {
+    pace_node_ = nullptr;
+    pace_mesh_ = morph.mesh;
+    if (o_.pace) {
+      pace_ = reducePaced(morph.points.values, frames_, morph.points.comps, reductionTolerance());
+    } else {
+      pace_.keys = reduceLinear(morph.points.values, frames_, morph.points.comps, reductionTolerance());
+      pace_.place.resize(frames_);
+      for (std::size_t f = 0; f < frames_; ++f) pace_.place[f] = static_cast<double>(f);
+    }
+    place_fraction_.resize(frames_);
+    for (std::size_t f = 0; f < frames_; ++f)
+      place_fraction_[f] = frames_ > 1 ? static_cast<float>(pace_.place[f] / static_cast<double>(frames_ - 1)) : 0;
+  }
+
+  // The ScalarInterpolator of the mesh's pace, made when an interpolator first needs it: from the
+  // clock's fraction to the place along the path, a key wherever the place is off the line
+  // between its neighbours by more than kPaceTolerance. A mesh whose places are all at their
+  // times (its path never pays for a pace) is driven by the clock itself.
+  static constexpr double kPaceTolerance = 1e-5;  // Unit: frames.
+  void pacedDriver(Node*& driver, const char*& event) {
+    if (!pace_node_) {
+      std::vector<float> off(frames_);
+      bool timed = true;
+      for (std::size_t f = 0; f < frames_; ++f) {
+        off[f] = static_cast<float>(pace_.place[f] - static_cast<double>(f));
+        timed = timed && off[f] == 0;
+      }
+      if (timed) {
+        pace_node_ = clock_;
+      } else {
+        const RigMesh& mesh = rig_.meshes()[pace_mesh_];
+        const std::vector<std::size_t> kept = reduceLinear(off, frames_, 1, kPaceTolerance);
+        std::vector<float> values;
+        for (std::size_t f : kept) values.push_back(place_fraction_[f]);
+        pace_node_ = interpolator("ScalarInterpolator", "IFACE_" + nameFor(mesh.key) + "_pace", kept, values);
+      }
+    }
+    driver = pace_node_;
+    event = pace_node_ == clock_ ? "fraction_changed" : "value_changed";
   }
 
   // One CoordinateInterpolator (and NormalInterpolator for explicit normals) for the whole mesh,
-  // at `kept` (wholeKeys).
+  // at `kept` (the pace keys).
   void wholeMesh(const BakedMorph& morph, const std::vector<std::size_t>& kept) {
     const RigMesh& mesh = rig_.meshes()[morph.mesh];
     const std::vector<std::uint32_t>& idx = morph.moved;
@@ -205,12 +268,12 @@ class VrmlBaker {
       for (const Vec3& p : pts) values.insert(values.end(), {roundPos(p.x), roundPos(p.y), roundPos(p.z)});
       explicitNormals(coord, pts);
     }
-    Node* ci = interpolator("CoordinateInterpolator", "IFACE_" + nameFor(mesh.key) + "_anim", kept, values);
+    Node* ci = pacedInterpolator("CoordinateInterpolator", "IFACE_" + nameFor(mesh.key) + "_anim", kept, values);
     route(ci, "value_changed", coord, "set_point");
     // Explicit normals follow the points (recomputed from them at each key).
     for (auto& [ifs, nv] : normal_tracks_) {
       Node* normal = ifs->child("normal");
-      Node* ni = interpolator("NormalInterpolator", "IFACE_" + nameFor(keys_.key_of.at(normal)) + "_anim", kept, nv);
+      Node* ni = pacedInterpolator("NormalInterpolator", "IFACE_" + nameFor(keys_.key_of.at(normal)) + "_anim", kept, nv);
       route(ni, "value_changed", normal, "set_vector");
     }
     if (report_) {
@@ -223,6 +286,13 @@ class VrmlBaker {
       report_->parts.push_back(rp);
     }
     normal_tracks_.clear();
+  }
+
+  // Where frame f stands between kept frames a and b of the mesh being written, as the
+  // interpolators played at its pace see it: the fraction of the way from a's place to b's.
+  double along(std::size_t a, std::size_t b, std::size_t f) const {
+    const double span = pace_.place[b] - pace_.place[a];
+    return span > 0 ? (pace_.place[f] - pace_.place[a]) / span : 0;
   }
 
   // ---- printing to the tolerance's precision
@@ -397,7 +467,7 @@ class VrmlBaker {
       for (std::size_t k = 0; k < nm; ++k) {
         for (std::size_t f = 0; f < frames_; ++f)
           for (int c = 0; c < 3; ++c) one[3 * f + c] = morph.points.values[f * 3 * nm + 3 * k + c];
-        own[k] = reduceBisect(one, frames_, 3, reductionTolerance());
+        own[k] = o_.pace ? reduceOnPace(one, frames_, 3, reductionTolerance(), pace_) : reduceBisect(one, frames_, 3, reductionTolerance());
         for (std::size_t f : own[k])
           for (int c = 0; c < 3; ++c) own_values[k].push_back(roundPos(one[3 * f + c]));
       }
@@ -412,8 +482,7 @@ class VrmlBaker {
       std::size_t j = static_cast<std::size_t>(std::upper_bound(ks.begin(), ks.end(), f) - ks.begin());
       if (j == 0) j = 1;
       if (j >= ks.size()) j = ks.size() - 1;
-      const std::size_t a = ks[j - 1], b = ks[j];
-      const double u = b > a ? (static_cast<double>(f) - static_cast<double>(a)) / static_cast<double>(b - a) : 0;
+      const double u = along(ks[j - 1], ks[j], f);
       Vec3 r;
       float* out[3] = {&r.x, &r.y, &r.z};
       for (int c = 0; c < 3; ++c) {
@@ -528,7 +597,7 @@ class VrmlBaker {
       // Reduced within what the two roundings leave of the tolerance.
       const double ntol = std::max(0.0, kNormalTolerance - 2 * 0.5 / kNormalScale);
       for (std::size_t k = 0; k < nchanging; ++k) {
-        nown[k] = reduceBisect(tracks[k], frames_, 3, ntol);
+        nown[k] = o_.pace ? reduceOnPace(tracks[k], frames_, 3, ntol, pace_) : reduceBisect(tracks[k], frames_, 3, ntol);
         for (std::size_t f : nown[k])
           for (int c = 0; c < 3; ++c) nown_values[k].push_back(roundNormal(tracks[k][3 * f + c]));
       }
@@ -541,8 +610,7 @@ class VrmlBaker {
       std::size_t j = static_cast<std::size_t>(std::upper_bound(ks.begin(), ks.end(), f) - ks.begin());
       if (j == 0) j = 1;
       if (j >= ks.size()) j = ks.size() - 1;
-      const std::size_t a = ks[j - 1], b = ks[j];
-      const float u = b > a ? static_cast<float>(f - a) / static_cast<float>(b - a) : 0.0f;
+      const auto u = static_cast<float>(along(ks[j - 1], ks[j], f));
       return slerpNormal(Vec3(kv[3 * j - 3], kv[3 * j - 2], kv[3 * j - 1]), Vec3(kv[3 * j], kv[3 * j + 1], kv[3 * j + 2]), u);
     };
 
@@ -587,14 +655,17 @@ class VrmlBaker {
     // measured in characters: the still values, indices and keys as they would be printed, and
     // each key's values as long as the still ones they move from.
     if (o_.parts == VrmlBakeOptions::MeshParts::kSmaller) {
-      auto chars = [](float v) {  // printed, with its separator. Unit: characters.
+      auto chars = [](float v) {  // printed packed (no 0 before the point), with its separator. Unit: characters.
         char buf[32];
-        return static_cast<double>(std::to_chars(buf, buf + sizeof buf, v).ptr - buf + 1);
+        const char* end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+        const char* z = buf + (buf[0] == '-' ? 1 : 0);
+        const bool zero = end - z > 2 && z[0] == '0' && z[1] == '.';
+        return static_cast<double>(end - buf + 1 - (zero ? 1 : 0));
       };
       auto point_chars = [&](std::uint32_t v) { return chars(still[v].x) + chars(still[v].y) + chars(still[v].z); };
       auto key_chars = [&](const std::vector<std::size_t>& ks) {
         double c = 0;
-        for (std::size_t f : ks) c += chars(fractions_[f]);
+        for (std::size_t f : ks) c += chars(place_fraction_[f]);
         return c;
       };
       auto index_chars = [](std::size_t i) { return static_cast<double>(std::to_string(i).size() + 1); };
@@ -619,7 +690,7 @@ class VrmlBaker {
                  nc * static_cast<double>(1 + pt.normal_keys.size()) + key_chars(pt.normal_keys) + ic +
                  kInterpolatorChars * ((pt.keys.empty() ? 0 : 1) + (pt.normal_keys.empty() ? 0 : 1));
       }
-      const std::vector<std::size_t> kept = wholeKeys(morph);
+      const std::vector<std::size_t> kept = pace_.keys;
       double pc = 0;
       for (std::uint32_t v = 0; v < n; ++v) pc += point_chars(v);
       const double whole = kInterpolatorChars + pc * static_cast<double>(1 + kept.size()) + key_chars(kept);
@@ -728,7 +799,7 @@ class VrmlBaker {
             const Vec3 q = at(v, f);
             values.insert(values.end(), {roundPos(q.x), roundPos(q.y), roundPos(q.z)});
           }
-        route(interpolator("CoordinateInterpolator", base + "_anim" + (p ? std::to_string(p) : ""), pt.keys, values),
+        route(pacedInterpolator("CoordinateInterpolator", base + "_anim" + (p ? std::to_string(p) : ""), pt.keys, values),
               "value_changed", part_coord, "set_point");
       }
       if (!pt.normal_keys.empty()) {
@@ -739,7 +810,7 @@ class VrmlBaker {
             const Vec3 q = rounded(normalAt(g, f));
             values.insert(values.end(), {q.x, q.y, q.z});
           }
-        route(interpolator("NormalInterpolator", base + "_normals_anim" + (p ? std::to_string(p) : ""), pt.normal_keys, values),
+        route(pacedInterpolator("NormalInterpolator", base + "_normals_anim" + (p ? std::to_string(p) : ""), pt.normal_keys, values),
               "value_changed", normal, "set_vector");
       }
     }
@@ -1107,6 +1178,12 @@ class VrmlBaker {
   };
   std::map<const Node*, std::vector<ColorPart>> color_parts_;
   std::map<const Node*, std::vector<float>> normal_tracks_;
+  // The mesh being written (meshes()): its pace, each frame's place as a fraction of the clip,
+  // and the pace's ScalarInterpolator once made.
+  Pace pace_;
+  std::uint32_t pace_mesh_ = 0;
+  std::vector<float> place_fraction_;
+  Node* pace_node_ = nullptr;
   int decimals_ = 9;       // of the written points. Unit: decimal places.
   double pos_scale_ = 1e9;  // 10^decimals_
 };

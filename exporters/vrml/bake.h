@@ -30,6 +30,11 @@ struct VrmlBakeOptions {
   // browser making the normals).
   enum class MeshParts { kSmaller, kSplit, kWhole };
   MeshParts parts = MeshParts::kSmaller;
+  // The plain form's moving meshes keyed along their paths (docs/vrml-bake.md, "Paced keys"): a
+  // ScalarInterpolator per mesh takes the clock's fraction to the place along the path that its
+  // Coordinate- and NormalInterpolators are keyed at, so that keys are needed where the path
+  // turns, not where its speed changes. False: keyed by the clock (iface bake --no-pace).
+  bool pace = true;
   // For bakeToVrml from a timeline: the tolerances of the bake stage (points and translations
   // within tolerance.position of the face's size, rotations, scales, colours; the compact form's
   // weight curves within tolerance.weight).

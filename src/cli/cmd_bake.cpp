@@ -45,6 +45,9 @@ int runBake(int argc, char** argv) {
   opts.push_back({"--parts", "", true, false, "HOW",
                   ".wrl: moving meshes split into parts that move and parts that do not where that is smaller "
                   "(smaller, the default), wherever the face set allows it (split), or never (whole)"});
+  opts.push_back({"--no-pace", "", false, false, "",
+                  ".wrl: key the moving meshes by the clock, without the ScalarInterpolator per mesh that plays "
+                  "them along their paths (larger; docs/vrml-bake.md, Paced keys)"});
   Args args("bake",
             "RIG --actions FILE... [--expressions FILE...] --script FILE [--fps N] [--duration S] [--seed N] "
             "-o OUT.glb|OUT.gltf|OUT.wrl|OUT.wrl.gz",
@@ -75,8 +78,9 @@ int runBake(int argc, char** argv) {
     if (!t || *t < 0) return args.usageError(std::string(name) + " needs a number >= 0");
     *field = *t;
   }
-  if (!to_vrml && (args.has("--loop") || args.has("--compact") || args.has("--parts")))
-    return args.usageError("--loop, --compact and --parts are for .wrl output");
+  if (!to_vrml && (args.has("--loop") || args.has("--compact") || args.has("--parts") || args.has("--no-pace")))
+    return args.usageError("--loop, --compact, --parts and --no-pace are for .wrl output");
+  if (args.has("--no-pace") && args.has("--compact")) return args.usageError("--no-pace is for the plain form, not --compact");
   VrmlBakeOptions::MeshParts parts = VrmlBakeOptions::MeshParts::kSmaller;
   if (args.has("--parts")) {
     const std::string how = args.get("--parts");
@@ -105,6 +109,7 @@ int runBake(int argc, char** argv) {
     vo.loop = args.has("--loop");
     vo.compact = args.has("--compact");
     vo.parts = parts;
+    vo.pace = !args.has("--no-pace");
     vo.tolerance = tolerance;
     VrmlBakeReport report;
     auto scene = bakeToVrml(*in.rig, tl, vo, &report, sink);

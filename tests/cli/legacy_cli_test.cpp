@@ -161,7 +161,7 @@ TEST_F(Vrml1Cli, ExtractAndBakeFromVrml1Faces) {
   auto wrl = test::run(iface() + " bake " + dir_ + "/h.rig" + play + dir_ + "/h.wrl");
   ASSERT_EQ(wrl.status, 0) << wrl.err;
   std::string baked = test::readText(dir_ + "/h.wrl");
-  EXPECT_THAT(baked, HasSubstr("key [ 0 0.5 1 ]"));
+  EXPECT_THAT(baked, HasSubstr("key [ 0 .5 1 ]"));
   EXPECT_THAT(baked, HasSubstr("keyValue [ 0 0 0, 1 0 0, 1 1 0, 0 1 0, 0 0 0, 1 0 0, 1 1.5 0, 0 1 0, 0 0 0, 1 0 0, 1 1.5 0, 0 1 0 ]"));
   EXPECT_EQ(test::run(iface() + " check " + dir_ + "/h.wrl").status, 0);
 }

@@ -585,6 +585,40 @@ TEST(GltfVrmlAnimation, CoordinateInterpolatorIsOneMorphTargetPerKey) {
   EXPECT_EQ(read<float>(e.model, s.output), (std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1}));
 }
 
+// A CoordinateInterpolator played at a pace (TimeSensor -> ScalarInterpolator -> its set_fraction,
+// clause 4.10.3; a baked mesh's pace): the weights at the pace's keys and where its value crosses
+// one of the shapes' keys. By hand, cycle 3 s: the pace is 0, 0.25, 1 at fractions 0, 0.5, 1; it
+// crosses the shapes' key 0.5 at 0.5 + (0.5 - 0.25) / 0.75 * 0.5 = 2/3 (2 s); at 1.5 s it is 0.25,
+// half way from shape 0 to shape 1.
+TEST(GltfVrmlAnimation, APacedCoordinateInterpolatorPlaysThroughItsPace) {
+  auto e = convert(
+      "Shape { geometry IndexedFaceSet { coord DEF C Coordinate { point [ 0 0 0, 1 0 0, 0 1 0 ] } coordIndex [ 0 1 2 ] } }\n"
+      "DEF Clock TimeSensor { cycleInterval 3 }\n"
+      "DEF Pace ScalarInterpolator { key [ 0 0.5 1 ] keyValue [ 0 0.25 1 ] }\n"
+      "DEF Wave CoordinateInterpolator { key [ 0 0.5 1 ]\n"
+      "  keyValue [ 0 0 0, 1 0 0, 0 1 0,  0 0 1, 1 0 0, 0 1 0,  0 0 0, 2 0 0, 0 1 0 ] }\n"
+      "ROUTE Clock.fraction_changed TO Pace.set_fraction\n"
+      "ROUTE Pace.value_changed TO Wave.set_fraction\n"
+      "ROUTE Wave.value_changed TO C.set_point\n");
+  EXPECT_EQ(e.sink.formatAll(), "");
+  ASSERT_EQ(e.model.meshes.size(), 1u);
+  ASSERT_EQ(e.model.meshes[0].primitives[0].targets.size(), 3u);
+  ASSERT_EQ(e.model.animations.size(), 1u);
+  const auto& a = e.model.animations[0];
+  const auto& w = channelFor(a, "weights");
+  const auto& s = a.samplers[static_cast<std::size_t>(w.sampler)];
+  auto times = read<float>(e.model, s.input);
+  ASSERT_EQ(times.size(), 4u);
+  EXPECT_FLOAT_EQ(times[0], 0);
+  EXPECT_FLOAT_EQ(times[1], 1.5f);
+  EXPECT_FLOAT_EQ(times[2], 2);
+  EXPECT_FLOAT_EQ(times[3], 3);
+  auto v = read<float>(e.model, s.output);
+  const std::vector<float> want = {1, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0, 1};
+  ASSERT_EQ(v.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(v[i], want[i], 1e-6) << i;
+}
+
 // A TimeSensor started by a ProximitySensor enclosing the world (clause 6.38: enterTime at load)
 // runs from load, as a glTF clip does: nothing to warn about. A small box is a real event.
 TEST(GltfVrmlAnimation, AWorldProximitySensorStartsAtLoad) {

@@ -68,11 +68,26 @@ void animateTo(Scene& s, double t, const std::string& only_sensor = "") {
     double cycle = r.from->value("cycleInterval").asTime();
     fraction[r.to] = timeSensorFraction(t, 0, cycle, r.from->value("loop").asBool());
   }
+  // A ScalarInterpolator's value_changed routed to another interpolator's set_fraction (the
+  // event cascade of clause 4.10.3: a baked mesh's pace), followed to the end of the chain.
+  for (bool more = true; more;) {
+    more = false;
+    for (const Statement& st : s.root.statements) {
+      if (st.kind != Statement::Kind::kRoute) continue;
+      const Route& r = *st.route;
+      auto f = fraction.find(r.from);
+      if (f == fraction.end() || !r.to || r.from->type->name != "ScalarInterpolator" || r.from_event != "value_changed" ||
+          r.to_event != "set_fraction" || fraction.count(r.to))
+        continue;
+      fraction[r.to] = interpolateLinear(r.from->value("key").floats(), r.from->value("keyValue").floats(), 1, f->second)[0];
+      more = true;
+    }
+  }
   for (const Statement& st : s.root.statements) {
     if (st.kind != Statement::Kind::kRoute) continue;
     const Route& r = *st.route;
     auto f = fraction.find(r.from);
-    if (f == fraction.end() || r.from_event != "value_changed" || !r.to) continue;
+    if (f == fraction.end() || r.from_event != "value_changed" || !r.to || r.to_event == "set_fraction") continue;
     const Node* in = r.from;
     const auto& key = in->value("key").floats();
     const auto& kv = in->value("keyValue").floats();
@@ -299,7 +314,7 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
       }
     }
     EXPECT_EQ(std::count(covered.begin(), covered.end(), true), static_cast<long>(mesh.points.size())) << mesh.key;
-    if (mesh.key == "SkinCoord") {
+    if (mesh.key == "SkinCoord" && coords.size() > 1) {
       // The skin's points that never move carry no keys.
       EXPECT_LT(moving_points, points * 3 / 4) << moving_points << " of " << points;
     }
@@ -307,7 +322,8 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
   if (form == "split") {
     EXPECT_GE(split_meshes, 6u);  // the skin, the upper lip and the four eyelids in parts
   } else {
-    EXPECT_GE(split_meshes, 1u);  // the skin
+    // Over these four seconds every moving mesh is smaller whole (over the demo minute the skin
+    // is split: docs/vrml-bake.md, Sizes); the parts' seams are checked with `--parts split`.
     EXPECT_GE(whole_meshes, 4u);  // the lips, the teeth and the upper eyelids at least
   }
   // Coincident points: the one whose pose the part point follows at three frames where they differ.
@@ -438,11 +454,15 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
   }
   // Within the tolerance (per coordinate), with float slack.
   EXPECT_LE(worst, tol + 1e-6) << "tolerance " << tol;
-  EXPECT_GT(seams, 1000u);
+  if (form == "split") {
+    EXPECT_GT(seams, 1000u);
+  }
   EXPECT_LE(worst_seam, 1.2e-5);
   // The normal tolerance (0.01 per component) and its rounding (0.0005), and the difference
   // between the arc a NormalInterpolator follows and the straight line evaluated here.
-  EXPECT_GT(normals_checked, 10000u);
+  if (form == "split") {
+    EXPECT_GT(normals_checked, 10000u);
+  }
   EXPECT_LE(worst_normal, 0.015);
   std::printf("worst point error %.3g (tolerance %.3g), worst seam gap %.3g over %zu seam samples, worst normal %.3g\n",
               worst, tol, worst_seam, seams, worst_normal);

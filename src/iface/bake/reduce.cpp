@@ -129,6 +129,186 @@ std::vector<std::size_t> reduceBisect(const std::vector<float>& values, std::siz
   return keep;
 }
 
+namespace {
+// The places (fractions 0..1 of the segment) at which frame f is within `tol` of the line from
+// frame a's values to frame b's in every component: each component allows an interval, and this
+// is their intersection [lo, hi] (empty when lo > hi).
+void placesOf(const std::vector<float>& v, std::size_t comps, std::size_t a, std::size_t b, std::size_t f, double tol,
+              double& lo, double& hi) {
+  lo = 0;
+  hi = 1;
+  for (std::size_t k = 0; k < comps && lo <= hi; ++k) {
+    const double d = static_cast<double>(v[b * comps + k]) - v[a * comps + k];
+    const double r = static_cast<double>(v[f * comps + k]) - v[a * comps + k];
+    if (std::fabs(d) <= 1e-12) {
+      if (std::fabs(r) > tol) hi = -1;
+      continue;
+    }
+    double x = (r - tol) / d, y = (r + tol) / d;
+    if (x > y) std::swap(x, y);
+    lo = std::max(lo, x);
+    hi = std::min(hi, y);
+  }
+}
+}  // namespace
+
+// Greedy from each kept frame: the farthest end (searched by doubling, then halving) for which
+// every frame between has a place on the line, each place after the one before. Feasibility takes
+// the least place for each frame in turn (it leaves the most room to the frames after it). The
+// places written are, when they fit, the frames' places in time (the pace is then linear there and
+// its ScalarInterpolator needs no key), else the middle of each frame's interval where the order
+// allows (other tracks played at this pace then have room on both sides), else the least ones.
+Pace reducePaced(const std::vector<float>& values, std::size_t frames, std::size_t comps, double tolerance) {
+  Pace p;
+  p.place.assign(frames, 0);
+  if (frames == 0) return p;
+  p.keys.push_back(0);
+  // Places increase by at least this much from frame to frame (no two frames at one place,
+  // whatever other track is played at this pace). Unit: fraction of the segment.
+  constexpr double kStep = 1e-3;
+  std::vector<double> s, best_s, lo_of, hi_of, best_lo, best_hi;
+  auto fits = [&](std::size_t a, std::size_t b) {
+    s.clear();
+    lo_of.clear();
+    hi_of.clear();
+    double from = kStep;
+    for (std::size_t f = a + 1; f < b; ++f) {
+      double lo, hi;
+      placesOf(values, comps, a, b, f, tolerance, lo, hi);
+      const double x = std::max(lo, from);
+      if (x > std::min(hi, 1 - kStep)) return false;
+      s.push_back(x);
+      lo_of.push_back(lo);
+      hi_of.push_back(hi);
+      from = x + kStep;
+    }
+    return true;
+  };
+  auto keep = [&]() {
+    best_s = s;
+    best_lo = lo_of;
+    best_hi = hi_of;
+  };
+  std::size_t i = 0;
+  while (i + 1 < frames) {
+    std::size_t good = i + 1, bad = frames;
+    best_s.clear();
+    best_lo.clear();
+    best_hi.clear();
+    for (std::size_t step = 2; i + step < frames; step *= 2) {
+      if (!fits(i, i + step)) {
+        bad = i + step;
+        break;
+      }
+      good = i + step;
+      keep();
+    }
+    if (bad == frames && good != frames - 1) {
+      if (fits(i, frames - 1)) {
+        good = frames - 1;
+        keep();
+      } else {
+        bad = frames - 1;
+      }
+    }
+    while (bad - good > 1) {
+      const std::size_t mid = (good + bad) / 2;
+      if (fits(i, mid)) {
+        good = mid;
+        keep();
+      } else {
+        bad = mid;
+      }
+    }
+    const double span = static_cast<double>(good - i);
+    const std::size_t n = good - i - 1;  // frames between
+    std::vector<double> at(n);
+    // At their places in time, when they fit there.
+    bool ok = true;
+    for (std::size_t k = 0; k < n && ok; ++k) {
+      at[k] = static_cast<double>(k + 1) / span;
+      ok = at[k] >= best_lo[k] && at[k] <= best_hi[k];
+    }
+    if (!ok) {
+      // The middles, in order.
+      ok = true;
+      double from = kStep;
+      for (std::size_t k = 0; k < n && ok; ++k) {
+        at[k] = std::max(0.5 * (best_lo[k] + best_hi[k]), from);
+        ok = at[k] <= std::min(best_hi[k], 1 - kStep);
+        from = at[k] + kStep;
+      }
+    }
+    if (!ok) at = best_s;
+    for (std::size_t k = 0; k < n; ++k) p.place[i + 1 + k] = static_cast<double>(i) + at[k] * span;
+    p.place[good] = static_cast<double>(good);
+    p.keys.push_back(good);
+    i = good;
+  }
+  return p;
+}
+
+std::vector<std::size_t> reduceOnPace(const std::vector<float>& values, std::size_t frames, std::size_t comps,
+                                      double tolerance, const Pace& pace) {
+  std::vector<std::size_t> keep;
+  if (frames == 0) return keep;
+  keep.push_back(0);
+  if (frames == 1) return keep;
+  auto fits = [&](std::size_t a, std::size_t b) {
+    const double span = pace.place[b] - pace.place[a];
+    for (std::size_t f = a + 1; f < b; ++f) {
+      const double u = span > 0 ? (pace.place[f] - pace.place[a]) / span : 0;
+      for (std::size_t k = 0; k < comps; ++k) {
+        const double v0 = values[a * comps + k], v1 = values[b * comps + k];
+        if (std::fabs(v0 + (v1 - v0) * u - values[f * comps + k]) > tolerance) return false;
+      }
+    }
+    return true;
+  };
+  const std::vector<std::size_t>& pk = pace.keys;
+  std::size_t j = 0;
+  while (j + 1 < pk.size()) {
+    if (fits(pk[j], pk[j + 1])) {
+      // The farthest pace key reached: by doubling, then halving.
+      std::size_t good = j + 1, bad = pk.size();
+      for (std::size_t step = 2; j + step < pk.size(); step *= 2) {
+        if (!fits(pk[j], pk[j + step])) {
+          bad = j + step;
+          break;
+        }
+        good = j + step;
+      }
+      if (bad == pk.size() && good + 1 < pk.size()) {
+        if (fits(pk[j], pk.back())) good = pk.size() - 1;
+        else bad = pk.size() - 1;
+      }
+      while (bad - good > 1) {
+        const std::size_t mid = (good + bad) / 2;
+        if (fits(pk[j], pk[mid])) good = mid;
+        else bad = mid;
+      }
+      keep.push_back(pk[good]);
+      j = good;
+      continue;
+    }
+    // Not even to the next pace key: halve the frames between (consecutive frames always fit).
+    std::vector<std::pair<std::size_t, std::size_t>> todo = {{pk[j], pk[j + 1]}};
+    while (!todo.empty()) {
+      auto [a, b] = todo.back();
+      todo.pop_back();
+      if (fits(a, b)) {
+        keep.push_back(b);
+        continue;
+      }
+      const std::size_t m = (a + b) / 2;
+      todo.push_back({m, b});
+      todo.push_back({a, m});
+    }
+    j = j + 1;
+  }
+  return keep;
+}
+
 std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::size_t frames, double tolerance) {
   return reduceJoint({}, 0, {}, &quats, tolerance, frames);
 }

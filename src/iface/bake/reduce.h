@@ -24,6 +24,27 @@ std::vector<std::size_t> reduceLinear(const std::vector<float>& values, std::siz
 std::vector<std::size_t> reduceBisect(const std::vector<float>& values, std::size_t frames, std::size_t components,
                                       double tolerance);
 
+// A pace for tracks that move along a path at a speed of their own (a smile fading in along an
+// ease curve, a mouth opening and closing): the kept frames, and where each frame stands between
+// them, so that the values at each frame are within `tolerance` of the straight line between the
+// values of the kept frames around it, at the frame's own place along that line rather than at
+// its place in time. Played through a ScalarInterpolator from time to these places, feeding the
+// interpolator of the values (clause 4.10: an event cascade), the line needs a key only where the
+// path turns, not where its speed changes (docs/vrml-bake.md, "Paced keys").
+struct Pace {
+  std::vector<std::size_t> keys;  // kept frames, increasing; the first and the last frame always
+  // Each frame's place, in frames: keys[j] stands at keys[j]; places increase strictly.
+  std::vector<double> place;
+};
+Pace reducePaced(const std::vector<float>& values, std::size_t frames, std::size_t components, double tolerance);
+
+// Keys for another track of the same frames played at `pace`: linear interpolation by place
+// between kept frames within `tolerance` of every frame. Kept frames are pace keys where they
+// suffice (so that the keys of tracks on one pace coincide), else also frames between two pace
+// keys, chosen by halving as reduceBisect does.
+std::vector<std::size_t> reduceOnPace(const std::vector<float>& values, std::size_t frames, std::size_t components,
+                                      double tolerance, const Pace& pace);
+
 // The same for unit quaternions (x, y, z, w per frame) under spherical interpolation. Unit of
 // tolerance: radians.
 std::vector<std::size_t> reduceRotations(const std::vector<float>& quats, std::size_t frames, double tolerance);

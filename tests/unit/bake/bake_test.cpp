@@ -116,6 +116,100 @@ TEST(Reduce, BisectStaysWithinToleranceOnAFixedGrid) {
   }
 }
 
+// Linear interpolation by place between kept frames, evaluated here: the worst distance (per
+// component) from every frame.
+double worstPacedError(const std::vector<float>& v, std::size_t comps, const std::vector<std::size_t>& keep,
+                       const std::vector<double>& place) {
+  double worst = 0;
+  for (std::size_t k = 0; k + 1 < keep.size(); ++k) {
+    const std::size_t a = keep[k], b = keep[k + 1];
+    for (std::size_t f = a; f <= b; ++f) {
+      const double u = (place[f] - place[a]) / (place[b] - place[a]);
+      for (std::size_t c = 0; c < comps; ++c) {
+        const double x = v[a * comps + c] + (v[b * comps + c] - v[a * comps + c]) * u;
+        worst = std::max(worst, std::fabs(x - v[f * comps + c]));
+      }
+    }
+  }
+  return worst;
+}
+
+// An ease along a straight line (x = 10 (f/20)^2, y = x/2 over 21 frames): keyed in time it needs
+// a key every few frames; keyed along its path, the two ends, each frame at its place there (the
+// middle of the places the tolerance allows: 20 (f/20)^2, by hand from x; y allows twice as many).
+TEST(Reduce, PacedKeysAnEaseAlongALineAtItsEnds) {
+  std::vector<float> v;
+  for (int f = 0; f <= 20; ++f) {
+    const float x = 10.0f * (f / 20.0f) * (f / 20.0f);
+    v.insert(v.end(), {x, x / 2});
+  }
+  const double tol = 1e-4;
+  EXPECT_GT(reduceLinear(v, 21, 2, tol).size(), 10u);
+  const Pace p = reducePaced(v, 21, 2, tol);
+  EXPECT_EQ(p.keys, (std::vector<std::size_t>{0, 20}));
+  ASSERT_EQ(p.place.size(), 21u);
+  EXPECT_EQ(p.place[0], 0);
+  EXPECT_EQ(p.place[20], 20);
+  for (int f = 1; f < 20; ++f) {
+    EXPECT_NEAR(p.place[static_cast<std::size_t>(f)], 20.0 * (f / 20.0) * (f / 20.0), 1e-5) << f;
+    EXPECT_GT(p.place[static_cast<std::size_t>(f)], p.place[static_cast<std::size_t>(f - 1)]) << f;
+  }
+  EXPECT_LE(worstPacedError(v, 2, p.keys, p.place), tol + 1e-6);
+}
+
+// A path that turns: along x to (5, 0) by frame 5 at an ease, then along y to (5, 5) by frame 10.
+// The turn needs its key; each leg needs none between. A track that moves steadily in time (f / 10)
+// is not linear at this pace: it gets keys between the pace's (by halving), and stays within its
+// tolerance at every frame.
+TEST(Reduce, PacedKeysAtTheTurnsOfAPath) {
+  std::vector<float> v;
+  for (int f = 0; f <= 10; ++f) {
+    const float e = f <= 5 ? f / 5.0f : (f - 5) / 5.0f;
+    if (f <= 5) v.insert(v.end(), {5 * e * e, 0});
+    else v.insert(v.end(), {5, 5 * e * e});
+  }
+  const double tol = 1e-3;
+  const Pace p = reducePaced(v, 11, 2, tol);
+  EXPECT_EQ(p.keys, (std::vector<std::size_t>{0, 5, 10}));
+  EXPECT_LE(worstPacedError(v, 2, p.keys, p.place), tol + 1e-6);
+  // On the same pace: the first track's x (one component of the path) needs only pace keys.
+  std::vector<float> x;
+  for (int f = 0; f <= 10; ++f) x.push_back(v[2 * static_cast<std::size_t>(f)]);
+  EXPECT_EQ(reduceOnPace(x, 11, 1, tol, p), (std::vector<std::size_t>{0, 5, 10}));
+  std::vector<float> steady;
+  for (int f = 0; f <= 10; ++f) steady.push_back(f / 10.0f);
+  const std::vector<std::size_t> keep = reduceOnPace(steady, 11, 1, tol, p);
+  EXPECT_GT(keep.size(), 3u);
+  EXPECT_EQ(keep.front(), 0u);
+  EXPECT_EQ(keep.back(), 10u);
+  EXPECT_TRUE(std::is_sorted(keep.begin(), keep.end()));
+  EXPECT_LE(worstPacedError(steady, 1, keep, p.place), tol + 1e-6);
+}
+
+// Random walks in 1 to 3 components: every frame within the tolerance at its place, places
+// increasing, the kept frames at their own places.
+TEST(Reduce, PacedKeysStayWithinToleranceOfRandomWalks) {
+  std::mt19937 rng(11);
+  std::normal_distribution<float> step(0, 0.01f);
+  const std::size_t frames = 301;
+  for (int round = 0; round < 9; ++round) {
+    const std::size_t comps = 1 + round % 3;
+    std::vector<float> v(frames * comps);
+    for (std::size_t c = 0; c < comps; ++c) {
+      float x = 0;
+      for (std::size_t f = 0; f < frames; ++f) v[f * comps + c] = x += step(rng);
+    }
+    for (double tol : {0.003, 0.01, 0.1}) {
+      const Pace p = reducePaced(v, frames, comps, tol);
+      EXPECT_EQ(p.keys.front(), 0u);
+      EXPECT_EQ(p.keys.back(), frames - 1);
+      for (std::size_t f = 1; f < frames; ++f) EXPECT_GT(p.place[f], p.place[f - 1]) << f;
+      for (std::size_t k : p.keys) EXPECT_EQ(p.place[k], static_cast<double>(k));
+      EXPECT_LE(worstPacedError(v, comps, p.keys, p.place), tol + 1e-6) << tol;
+    }
+  }
+}
+
 TEST(Reduce, Rotations) {
   // A steady turn about Y: slerp between the ends is exact, so two keys.
   std::vector<float> q;

@@ -175,7 +175,7 @@ struct LiftBake {
   DiagnosticSink sink;
 };
 std::unique_ptr<LiftBake> bakeLift(const std::string& canonical, const std::string& lifted, const std::vector<float>& weights,
-                                   VrmlBakeOptions::MeshParts parts) {
+                                   VrmlBakeOptions::MeshParts parts, bool pace = true) {
   auto b = std::make_unique<LiftBake>();
   b->keep.push_back(test::parse(canonical, {}, "canonical.wrl"));
   b->keep.push_back(test::parse(lifted, {}, "lift.wrl"));
@@ -189,9 +189,61 @@ std::unique_ptr<LiftBake> bakeLift(const std::string& canonical, const std::stri
   tl.weights = weights;
   VrmlBakeOptions o;
   o.parts = parts;
+  o.pace = pace;
   b->scene = bakeToVrml(*b->rig, tl, o, &b->report, b->sink);
   EXPECT_TRUE(b->scene) << b->sink.formatAll();
   return b;
+}
+
+const Node* defIn(const Scene& s, const std::string& name) {
+  for (const Statement& st : s.root.statements)
+    if (st.kind == Statement::Kind::kNode && st.node->def_name == name) return st.node;
+  return nullptr;
+}
+
+// A lift that eases in, w = (f / 20)^2 over 21 frames, moves one point of the strip along a
+// straight line (z from 0 to 1) at a changing speed. Keyed along its path: the CoordinateInterpolator
+// holds the two ends (keys 0 and 1), and the pace's ScalarInterpolator, from the clock's fraction
+// f / 20, gives each frame its place, which is where z = w: played through both by hand (clause
+// 4.6.8's linear interpolation twice), z is within the tolerance of w at every frame. Keyed by the
+// clock, the same ease needs more keys.
+TEST(VrmlBake, AnEaseIsKeyedAlongItsPath) {
+  std::vector<float> w;
+  for (int f = 0; f <= 20; ++f) w.push_back((f / 20.0f) * (f / 20.0f));
+  auto b = bakeLift(strip("0"), strip("1"), w, VrmlBakeOptions::MeshParts::kWhole);
+  ASSERT_TRUE(b->scene);
+  const Node* ci = defIn(*b->scene, "IFACE_Mesh_anim");
+  const Node* pace = defIn(*b->scene, "IFACE_Mesh_pace");
+  ASSERT_TRUE(ci && pace) << writeVrml(*b->scene);
+  EXPECT_EQ(floats(ci, "key"), (std::vector<float>{0, 1}));
+  const std::vector<float> kv = floats(ci, "keyValue");
+  ASSERT_EQ(kv.size(), 48u);
+  EXPECT_EQ(kv[11], 0);       // point 3's z at the first key
+  EXPECT_EQ(kv[24 + 11], 1);  // and at the last
+  std::vector<std::string> routes;
+  for (const Statement& st : b->scene->root.statements)
+    if (st.kind == Statement::Kind::kRoute)
+      routes.push_back(st.route->from_node + "." + st.route->from_event + " " + st.route->to_node + "." + st.route->to_event);
+  EXPECT_THAT(routes, ::testing::IsSupersetOf({"IFACE_Clock.fraction_changed IFACE_Mesh_pace.set_fraction",
+                                               "IFACE_Mesh_pace.value_changed IFACE_Mesh_anim.set_fraction",
+                                               "IFACE_Mesh_anim.value_changed Mesh.set_point"}));
+  const double tol = 1e-4 * std::sqrt(11.0);  // the default tolerance of the strip's diagonal (3 x 1 x 1)
+  const std::vector<float> pk = floats(pace, "key"), pv = floats(pace, "keyValue");
+  ASSERT_EQ(pk.size(), pv.size());
+  ASSERT_GE(pk.size(), 2u);
+  for (int f = 0; f <= 20; ++f) {
+    const float t = f / 20.0f;
+    std::size_t j = 1;
+    while (j + 1 < pk.size() && pk[j] < t) ++j;
+    const double u = pk[j] > pk[j - 1] ? (t - pk[j - 1]) / (pk[j] - pk[j - 1]) : 0;
+    const double place = pv[j - 1] + (pv[j] - pv[j - 1]) * u;
+    const double z = kv[11] + (kv[24 + 11] - kv[11]) * place;  // the CoordinateInterpolator at that place
+    EXPECT_NEAR(z, w[static_cast<std::size_t>(f)], tol) << "frame " << f;
+  }
+  auto timed = bakeLift(strip("0"), strip("1"), w, VrmlBakeOptions::MeshParts::kWhole, false);
+  ASSERT_TRUE(timed->scene);
+  EXPECT_FALSE(defIn(*timed->scene, "IFACE_Mesh_pace"));
+  EXPECT_GT(floats(defIn(*timed->scene, "IFACE_Mesh_anim"), "key").size(), 4u);
 }
 
 TEST(VrmlBake, MovingMeshSplitIntoPartsByHand) {

@@ -101,8 +101,8 @@ TEST(Writer, PackedNumbersFillLines) {
   o.pack_numbers = true;
   o.line_width = 30;
   std::string out = writeVrml(*p.scene, o);
-  // "0.5 0 1 1.5 0 1 2.5 0 1 3.5 0 1" passes 30 characters with its fourth point.
-  EXPECT_NE(out.find("      point [\n        0.5 0 1 1.5 0 1 2.5 0 1 3.5 0 1\n        4.5 0 1 5.5 0 1 6.5 0 1 7.5 0 1\n"
+  // ".5 0 1 1.5 0 1 2.5 0 1 3.5 0 1" (no 0 before the point) passes 30 characters with its fourth point.
+  EXPECT_NE(out.find("      point [\n        .5 0 1 1.5 0 1 2.5 0 1 3.5 0 1\n        4.5 0 1 5.5 0 1 6.5 0 1 7.5 0 1\n"
                      "        8.5 0 1 9.5 0 1 10.5 0 1 11.5 0 1\n      ]\n"),
             std::string::npos)
       << out;
