@@ -111,8 +111,8 @@ int main(int argc, char** argv) {
       (meshopt ? meshopt_out : plain_out) = out;
     }
     // The VRML97 bakes of the same timeline (docs/vrml-bake.md): the plain form with moving meshes
-    // split where smaller (the default) and everywhere the split allows, its gzip, and the compact
-    // form, as ratios to the same dense-morph export.
+    // split where smaller and on their paces (the default), keyed by the clock, split everywhere
+    // the split allows, its gzip, and the compact form, as ratios to the same dense-morph export.
     {
       WriteOptions wo;
       wo.pack_numbers = true;
@@ -120,14 +120,17 @@ int main(int argc, char** argv) {
         const char* name;
         VrmlBakeOptions::MeshParts parts;
         bool compact;
+        bool pace;
       };
-      for (const Form& form : {Form{".wrl plain", VrmlBakeOptions::MeshParts::kSmaller, false},
-                               Form{".wrl --parts split", VrmlBakeOptions::MeshParts::kSplit, false},
-                               Form{".wrl --compact", VrmlBakeOptions::MeshParts::kSmaller, true}}) {
+      for (const Form& form : {Form{".wrl plain", VrmlBakeOptions::MeshParts::kSmaller, false, true},
+                               Form{".wrl --no-pace", VrmlBakeOptions::MeshParts::kSmaller, false, false},
+                               Form{".wrl --parts split", VrmlBakeOptions::MeshParts::kSplit, false, true},
+                               Form{".wrl --compact", VrmlBakeOptions::MeshParts::kSmaller, true, true}}) {
         VrmlBakeOptions vo;
         vo.loop = true;
         vo.parts = form.parts;
         vo.compact = form.compact;
+        vo.pace = form.pace;
         std::string text;
         VrmlBakeReport report;
         double vrml_s = bench::bestOf(std::min(runs, 3), [&] {

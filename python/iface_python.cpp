@@ -696,11 +696,13 @@ PYBIND11_MODULE(iface, m) {
 
   m.def(
       "bake_wrl",
-      [](const FaceRig& rig, const py::object& weights, double fps, bool loop, bool compact, const std::string& parts) {
+      [](const FaceRig& rig, const py::object& weights, double fps, bool loop, bool compact, const std::string& parts,
+         bool pace) {
         anim::WeightTimeline tl = timelineFrom(rig, weights, fps);
         VrmlBakeOptions o;
         o.loop = loop;
         o.compact = compact;
+        o.pace = pace;
         if (!meshPartsNamed(parts, o.parts)) raise("parts must be 'smaller', 'split' or 'whole', not '" + parts + "'");
         DiagnosticSink sink;
         auto scene = bakeToVrml(rig, tl, o, nullptr, sink);
@@ -708,9 +710,10 @@ PYBIND11_MODULE(iface, m) {
         return py::bytes(writeVrml(*scene));
       },
       py::arg("rig"), py::arg("weights"), py::arg("fps") = 30.0, py::arg("loop") = false, py::arg("compact") = false,
-      py::arg("parts") = "smaller",
+      py::arg("parts") = "smaller", py::arg("pace") = true,
       "The animation (a (frames, expressions) weight array at fps) baked into VRML97 interpolators: .wrl bytes. "
-      "parts: moving meshes split where smaller, wherever possible ('split') or never ('whole'), as iface bake --parts");
+      "parts: moving meshes split where smaller, wherever possible ('split') or never ('whole'), as iface bake --parts; "
+      "pace=False: keyed by the clock, as iface bake --no-pace");
 #ifdef IFACE_HAVE_GLTF
   m.def(
       "bake_glb",

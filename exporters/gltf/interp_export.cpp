@@ -78,12 +78,15 @@ void Builder::analyseAnimation(const Scene& s) {
     if (isInterpolator(r->to) && (r->to_event == "set_fraction") && !isTimeSensor(r->from)) script_driven.insert(r->to);
   }
   // Paces: a ScalarInterpolator that only a TimeSensor drives, feeding the set_fraction of a
-  // CoordinateInterpolator (the paced meshes of a plain bake, docs/vrml-bake.md). The chain is
+  // Coordinate- or NormalInterpolator (the paced meshes of a plain bake, docs/vrml-bake.md; the
+  // normals are recomputed in glTF anyway). The chain is
   // carried as one track; other interpolators fed by a ScalarInterpolator stay reported below.
   std::map<const Node*, const Route*> paced;  // interpolator -> the route from its pace
   for (const Route* r : routes) {
     if (!r->from || !r->to || !isInterpolator(r->from) || r->from->type->name != "ScalarInterpolator") continue;
-    if (r->from_event != "value_changed" || r->to_event != "set_fraction" || r->to->type->name != "CoordinateInterpolator") continue;
+    if (r->from_event != "value_changed" || r->to_event != "set_fraction" ||
+        (r->to->type->name != "CoordinateInterpolator" && r->to->type->name != "NormalInterpolator"))
+      continue;
     if (script_driven.count(r->from)) continue;
     bool one = true;  // the CoordinateInterpolator has no other driver
     for (const Route* o : routes)

@@ -854,6 +854,10 @@ TEST_F(BakeWrl, RoundTripPlaysLikeTheDirectBake) {
   ASSERT_EQ(test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + wrl + " --loop").status, 0);
   auto conv = test::run(iface() + " convert " + wrl + " -o " + via);
   ASSERT_EQ(conv.status, 0) << conv.err;
+  // The meshes are played at their paces (ScalarInterpolator -> Coordinate- and
+  // NormalInterpolators), and the conversion carries them: none is reported as not carried.
+  EXPECT_NE(test::readText(wrl).find("_pace ScalarInterpolator"), std::string::npos);
+  EXPECT_EQ(conv.err.find("driven by something other than a TimeSensor"), std::string::npos) << conv.err;
   EXPECT_EQ(validatorErrors(via), 0);
   json a = inspect(direct, "--world 0.5,1.5,2.5,3.9");
   json b = inspect(via, "--world 0.5,1.5,2.5,3.9");

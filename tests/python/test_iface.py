@@ -187,6 +187,22 @@ def test_bake_wrl(iface, tiny_rig):
     np.testing.assert_allclose(whole.nodes("CoordinateInterpolator")[0]["keyValue"], ci["keyValue"], atol=1e-6)
     with pytest.raises(iface.Error):
         iface.bake_wrl(tiny_rig, weights, fps=2, parts="some")
+    # An ease in (jaw 0, 0.04, 0.16, 0.36, 0.64, 1 over six frames) is a straight line at a changing
+    # speed: on its pace the mesh keeps its two ends and a ScalarInterpolator gives the places;
+    # keyed by the clock it keeps more. Either way the played points at frame 2 (jaw 0.16): the
+    # first point at 0.16 x (0, -0.5, 0), by hand from the keys above.
+    ease = np.array([[(f / 5) ** 2, 0, 0] for f in range(6)], dtype=np.float32)
+    paced = iface.parse(iface.bake_wrl(tiny_rig, ease, fps=5, parts="whole").decode(), "paced.wrl")
+    clocked = iface.parse(iface.bake_wrl(tiny_rig, ease, fps=5, parts="whole", pace=False).decode(), "clocked.wrl")
+    assert paced.ok and clocked.ok
+    pci, cci = paced.nodes("CoordinateInterpolator")[0], clocked.nodes("CoordinateInterpolator")[0]
+    assert len(pci["key"]) == 2 and len(cci["key"]) > 2
+    assert paced.nodes("ScalarInterpolator") and not clocked.nodes("ScalarInterpolator")
+    pace = paced.nodes("ScalarInterpolator")[0]
+    place = np.interp(2 / 5, pace["key"], pace["keyValue"])
+    pkv = pci["keyValue"].reshape(2, 4, 3)
+    played = pkv[0] + (pkv[1] - pkv[0]) * (place - pci["key"][0]) / (pci["key"][1] - pci["key"][0])
+    np.testing.assert_allclose(played[0], [0, -0.08, 0], atol=1e-3)
 
 
 def glb_parts(data):

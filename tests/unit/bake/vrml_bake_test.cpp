@@ -75,6 +75,15 @@ std::unique_ptr<Baked> bake(bool loop) {
 
 std::vector<float> floats(const Node* n, const char* field) { return n ? n->value(field).floats() : std::vector<float>{}; }
 
+// The scene's ROUTEs as "FROM.event TO.event".
+std::vector<std::string> routesOf(const Scene& s) {
+  std::vector<std::string> routes;
+  for (const Statement& st : s.root.statements)
+    if (st.kind == Statement::Kind::kRoute)
+      routes.push_back(st.route->from_node + "." + st.route->from_event + " " + st.route->to_node + "." + st.route->to_event);
+  return routes;
+}
+
 TEST(VrmlBake, InterpolatorsByHand) {
   auto b = bake(true);
   ASSERT_TRUE(b->scene);
@@ -128,10 +137,7 @@ TEST(VrmlBake, InterpolatorsByHand) {
   EXPECT_NEAR(rv[11], 1.5707963, 1e-6);
 
   // The ROUTEs: clock -> each interpolator -> its target.
-  std::vector<std::string> routes;
-  for (const Statement& st : b->scene->root.statements)
-    if (st.kind == Statement::Kind::kRoute)
-      routes.push_back(st.route->from_node + "." + st.route->from_event + " " + st.route->to_node + "." + st.route->to_event);
+  const std::vector<std::string> routes = routesOf(*b->scene);
   EXPECT_THAT(routes, ::testing::IsSupersetOf({"IFACE_Clock.fraction_changed IFACE_Mesh_anim.set_fraction",
                                                "IFACE_Mesh_anim.value_changed Mesh.set_point",
                                                "IFACE_Normals_anim.value_changed Normals.set_vector",
@@ -220,10 +226,7 @@ TEST(VrmlBake, AnEaseIsKeyedAlongItsPath) {
   ASSERT_EQ(kv.size(), 48u);
   EXPECT_EQ(kv[11], 0);       // point 3's z at the first key
   EXPECT_EQ(kv[24 + 11], 1);  // and at the last
-  std::vector<std::string> routes;
-  for (const Statement& st : b->scene->root.statements)
-    if (st.kind == Statement::Kind::kRoute)
-      routes.push_back(st.route->from_node + "." + st.route->from_event + " " + st.route->to_node + "." + st.route->to_event);
+  const std::vector<std::string> routes = routesOf(*b->scene);
   EXPECT_THAT(routes, ::testing::IsSupersetOf({"IFACE_Clock.fraction_changed IFACE_Mesh_pace.set_fraction",
                                                "IFACE_Mesh_pace.value_changed IFACE_Mesh_anim.set_fraction",
                                                "IFACE_Mesh_anim.value_changed Mesh.set_point"}));
