@@ -122,6 +122,18 @@ int main(int argc, char** argv) {
       "DEF T TimeSensor { loop TRUE } DEF I PositionInterpolator { key [ 0 1 ] keyValue [ 0 0 0, 1 1 1 ] }\n"
       "ROUTE T.fraction_changed TO I.set_fraction ROUTE I.value_changed TO A.set_translation\n"
       "EXTERNPROTO E [ field SFFloat r ] \"e.wrl#E\" Shape { geometry E {} }\n");
+  // A mesh played at a pace (TimeSensor -> ScalarInterpolator -> CoordinateInterpolator and
+  // NormalInterpolator), as the plain VRML bake writes it (docs/vrml-bake.md, "Paced keys").
+  put(dir / "vrml" / "paced.wrl",
+      "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord DEF C Coordinate { point [ 0 0 0, 1 0 0, 0 1 0 ] }\n"
+      " normal DEF N Normal { vector [ 0 0 1 ] } normalIndex [ 0 0 0 -1 ] coordIndex [ 0 1 2 -1 ] } }\n"
+      "DEF Clock TimeSensor { cycleInterval 3 loop TRUE }\n"
+      "DEF Pace ScalarInterpolator { key [ 0 .5 1 ] keyValue [ 0 .25 1 ] }\n"
+      "DEF Move CoordinateInterpolator { key [ 0 .5 1 ] keyValue [ 0 0 0, 1 0 0, 0 1 0, 0 0 1, 1 0 0, 0 1 0, 0 0 0, 2 0 0, 0 1 0 ] }\n"
+      "DEF Turn NormalInterpolator { key [ 0 1 ] keyValue [ 0 0 1, 0 1 0 ] }\n"
+      "ROUTE Clock.fraction_changed TO Pace.set_fraction ROUTE Pace.value_changed TO Move.set_fraction\n"
+      "ROUTE Pace.value_changed TO Turn.set_fraction ROUTE Move.value_changed TO C.set_point\n"
+      "ROUTE Turn.value_changed TO N.set_vector\n");
   for (const char* f : {"emotions.act", "eyes.act", "head.act", "lips.act", "nonintentional.act", "sneeze.act"})
     put(dir / "actions" / f, fuzz::readSample(std::string("anim/") + f));
   put(dir / "expressions" / "expressions.set", fuzz::readSample("anim/expressions.set"));

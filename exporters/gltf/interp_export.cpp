@@ -475,7 +475,7 @@ void Builder::exportAnimation() {
           auto weightsAt = [&](float u) {
             std::size_t at = w.size();
             w.resize(at + key.size(), 0.0f);
-            if (u <= key.front()) {
+            if (!(u > key.front())) {  // (not NaN either)
               w[at] = 1;
               return;
             }

@@ -558,7 +558,9 @@ TEST_F(BakeWrl, CastlePlaysTheFaceMoving) {
     posed.push_back(shot(dir_ + "/posed.wrl", 0, dir_ + "/posed" + std::to_string(f) + ".png"));
   }
   for (const Image& i : posed) ASSERT_FALSE(i.empty());
-  for (std::string mode : {"", "--compact"}) {
+  // The default (over these 4 s every moving mesh whole, on its pace), the split (parts with
+  // their own normals, on the meshes' paces) and the compact form.
+  for (std::string mode : {"", "--parts split", "--compact"}) {
     SCOPED_TRACE("bake " + mode);
     std::string out = dir_ + "/castle.wrl";
     ASSERT_EQ(test::run(iface() + " bake " + dir_ + "/head.rig" + anim_ + " -o " + out + " --loop --quiet " + mode).status, 0);
