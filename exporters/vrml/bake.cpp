@@ -510,8 +510,11 @@ class VrmlBaker {
     }
     // 3. Faces by part: whether any expression moves a point of the face or of a face around it
     // (so that a part where none does has still normals too), and the number of keys its most
-    // demanding point needs, to within a factor of two (points near the edge of a moving region
-    // move little and need few keys). docs/vrml-bake.md gives the measured alternatives.
+    // demanding point needs, to within a factor of four on a pace, two keyed by the clock (points
+    // near the edge of a moving region move little and need few keys; on a pace the keys of the
+    // points are all pace keys, so larger parts share more of them). docs/vrml-bake.md gives the
+    // measured alternatives.
+    const double bands_per_doubling = o_.pace ? 0.5 : 1.0;  // Unit: bands per doubling of keys.
     std::map<std::pair<bool, int>, std::size_t> part_of_class;
     std::vector<std::vector<std::size_t>> part_faces;
     std::vector<bool> part_moves;
@@ -523,7 +526,7 @@ class VrmlBaker {
         any = any || std::find(ring[v].begin(), ring[v].end(), true) != ring[v].end();
         if (slot[v] >= 0) most = std::max(most, own[static_cast<std::size_t>(slot[v])].size());
       }
-      const int band = any && most > 0 ? static_cast<int>(std::log2(static_cast<double>(most))) : -1;
+      const int band = any && most > 0 ? static_cast<int>(std::log2(static_cast<double>(most)) * bands_per_doubling) : -1;
       auto [it, fresh] = part_of_class.try_emplace({any, band}, part_faces.size());
       if (fresh) {
         part_faces.emplace_back();

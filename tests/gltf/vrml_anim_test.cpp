@@ -320,7 +320,9 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
     }
   }
   if (form == "split") {
-    EXPECT_GE(split_meshes, 6u);  // the skin, the upper lip and the four eyelids in parts
+    // The skin and the four eyelids in parts (the lips move all over: one part each, in bands of
+    // keys a factor of four wide on their paces).
+    EXPECT_GE(split_meshes, 5u);
   } else {
     // Over these four seconds every moving mesh is smaller whole (over the demo minute the skin
     // is split: docs/vrml-bake.md, Sizes); the parts' seams are checked with `--parts split`.
