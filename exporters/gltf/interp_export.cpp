@@ -78,20 +78,19 @@ void Builder::analyseAnimation(const Scene& s) {
     if (isInterpolator(r->to) && (r->to_event == "set_fraction") && !isTimeSensor(r->from)) script_driven.insert(r->to);
   }
   // Paces: a ScalarInterpolator that only a TimeSensor drives, feeding the set_fraction of a
-  // Coordinate- or NormalInterpolator (the paced meshes of a plain bake, docs/vrml-bake.md; the
-  // normals are recomputed in glTF anyway). The chain is
-  // carried as one track; other interpolators fed by a ScalarInterpolator stay reported below.
+  // Coordinate- or NormalInterpolator that nothing else drives (the paced meshes of a plain bake,
+  // docs/vrml-bake.md; the normals are recomputed in glTF anyway). The chain is carried as one
+  // track; other interpolators fed by a ScalarInterpolator stay reported below.
+  std::map<const Node*, int> drivers;  // routes into each node's set_fraction
+  for (const Route* r : routes)
+    if (r->to && (r->to_event == "set_fraction" || r->to_event == "fraction")) ++drivers[r->to];
   std::map<const Node*, const Route*> paced;  // interpolator -> the route from its pace
   for (const Route* r : routes) {
     if (!r->from || !r->to || !isInterpolator(r->from) || r->from->type->name != "ScalarInterpolator") continue;
     if (r->from_event != "value_changed" || r->to_event != "set_fraction" ||
         (r->to->type->name != "CoordinateInterpolator" && r->to->type->name != "NormalInterpolator"))
       continue;
-    if (script_driven.count(r->from)) continue;
-    bool one = true;  // the CoordinateInterpolator has no other driver
-    for (const Route* o : routes)
-      one = one && !(o != r && o->to == r->to && (o->to_event == "set_fraction" || o->to_event == "fraction"));
-    if (one) paced[r->to] = r;
+    if (!script_driven.count(r->from) && drivers[r->to] == 1) paced[r->to] = r;
   }
   for (const auto& [interp, r] : paced) script_driven.erase(interp);
   // Each interpolator a sensor drives, directly or through its pace.
@@ -128,7 +127,6 @@ void Builder::analyseAnimation(const Scene& s) {
       if (!ok) continue;
       if (nt == "Normal")
         sink.note(t.interp->loc, label(t.interp) + ": the glTF normals are recomputed from the animated points instead");
-      if (t.pace && nt != "Coordinate" && nt != "Normal") continue;
       tracks.push_back(t);
       animated_nodes.insert(t.sensor);
       animated_nodes.insert(t.interp);

@@ -1,7 +1,6 @@
 #include "exporters/vrml/bake.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -288,6 +287,21 @@ class VrmlBaker {
     normal_tracks_.clear();
   }
 
+  // The keys of one point's or normal's track (3 values a frame) of the mesh being written: on its
+  // pace, else by halving the frames (docs/vrml-bake.md, "Moving parts").
+  std::vector<std::size_t> ownKeys(const std::vector<float>& track, double tolerance) const {
+    return o_.pace ? reduceOnPace(track, frames_, 3, tolerance, pace_) : reduceBisect(track, frames_, 3, tolerance);
+  }
+
+  // The index j of the kept frames `ks` (at least two) such that frame f lies between ks[j - 1]
+  // and ks[j] (the first or last span beyond the ends).
+  static std::size_t spanOf(const std::vector<std::size_t>& ks, std::size_t f) {
+    std::size_t j = static_cast<std::size_t>(std::upper_bound(ks.begin(), ks.end(), f) - ks.begin());
+    if (j == 0) j = 1;
+    if (j >= ks.size()) j = ks.size() - 1;
+    return j;
+  }
+
   // Where frame f stands between kept frames a and b of the mesh being written, as the
   // interpolators played at its pace see it: the fraction of the way from a's place to b's.
   double along(std::size_t a, std::size_t b, std::size_t f) const {
@@ -467,7 +481,7 @@ class VrmlBaker {
       for (std::size_t k = 0; k < nm; ++k) {
         for (std::size_t f = 0; f < frames_; ++f)
           for (int c = 0; c < 3; ++c) one[3 * f + c] = morph.points.values[f * 3 * nm + 3 * k + c];
-        own[k] = o_.pace ? reduceOnPace(one, frames_, 3, reductionTolerance(), pace_) : reduceBisect(one, frames_, 3, reductionTolerance());
+        own[k] = ownKeys(one, reductionTolerance());
         for (std::size_t f : own[k])
           for (int c = 0; c < 3; ++c) own_values[k].push_back(roundPos(one[3 * f + c]));
       }
@@ -479,9 +493,7 @@ class VrmlBaker {
       if (slot[v] < 0) return still[v];
       const std::vector<std::size_t>& ks = own[static_cast<std::size_t>(slot[v])];
       const std::vector<float>& kv = own_values[static_cast<std::size_t>(slot[v])];
-      std::size_t j = static_cast<std::size_t>(std::upper_bound(ks.begin(), ks.end(), f) - ks.begin());
-      if (j == 0) j = 1;
-      if (j >= ks.size()) j = ks.size() - 1;
+      const std::size_t j = spanOf(ks, f);
       const double u = along(ks[j - 1], ks[j], f);
       Vec3 r;
       float* out[3] = {&r.x, &r.y, &r.z};
@@ -600,7 +612,7 @@ class VrmlBaker {
       // Reduced within what the two roundings leave of the tolerance.
       const double ntol = std::max(0.0, kNormalTolerance - 2 * 0.5 / kNormalScale);
       for (std::size_t k = 0; k < nchanging; ++k) {
-        nown[k] = o_.pace ? reduceOnPace(tracks[k], frames_, 3, ntol, pace_) : reduceBisect(tracks[k], frames_, 3, ntol);
+        nown[k] = ownKeys(tracks[k], ntol);
         for (std::size_t f : nown[k])
           for (int c = 0; c < 3; ++c) nown_values[k].push_back(roundNormal(tracks[k][3 * f + c]));
       }
@@ -610,9 +622,7 @@ class VrmlBaker {
       if (gslot[g] < 0) return rounded(still_normals[group_corner[g]]);
       const std::vector<std::size_t>& ks = nown[static_cast<std::size_t>(gslot[g])];
       const std::vector<float>& kv = nown_values[static_cast<std::size_t>(gslot[g])];
-      std::size_t j = static_cast<std::size_t>(std::upper_bound(ks.begin(), ks.end(), f) - ks.begin());
-      if (j == 0) j = 1;
-      if (j >= ks.size()) j = ks.size() - 1;
+      const std::size_t j = spanOf(ks, f);
       const auto u = static_cast<float>(along(ks[j - 1], ks[j], f));
       return slerpNormal(Vec3(kv[3 * j - 3], kv[3 * j - 2], kv[3 * j - 1]), Vec3(kv[3 * j], kv[3 * j + 1], kv[3 * j + 2]), u);
     };
@@ -658,12 +668,10 @@ class VrmlBaker {
     // measured in characters: the still values, indices and keys as they would be printed, and
     // each key's values as long as the still ones they move from.
     if (o_.parts == VrmlBakeOptions::MeshParts::kSmaller) {
-      auto chars = [](float v) {  // printed packed (no 0 before the point), with its separator. Unit: characters.
-        char buf[32];
-        const char* end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-        const char* z = buf + (buf[0] == '-' ? 1 : 0);
-        const bool zero = end - z > 2 && z[0] == '0' && z[1] == '.';
-        return static_cast<double>(end - buf + 1 - (zero ? 1 : 0));
+      auto chars = [](float v) {  // printed packed, with its separator. Unit: characters.
+        std::string s;
+        appendFloatPacked(s, v);
+        return static_cast<double>(s.size() + 1);
       };
       auto point_chars = [&](std::uint32_t v) { return chars(still[v].x) + chars(still[v].y) + chars(still[v].z); };
       auto key_chars = [&](const std::vector<std::size_t>& ks) {

@@ -246,18 +246,12 @@ class Writer {
 
   void scalar(const FieldValue& v, std::size_t i, std::string& s) const {
     switch (v.storage()) {
-      case Storage::kFloat: {
-        const std::size_t at = s.size();
-        appendFloat(s, v.floats()[i]);
-        // Packed lists drop the 0 before the point ("-.42181"): the float syntax of clause 5.3
-        // allows it, and a baked face's points and normals are mostly below 1 (a ninth of a
-        // number's characters).
-        if (o_.pack_numbers) {
-          const std::size_t z = at + (s[at] == '-' ? 1 : 0);
-          if (s.size() > z + 2 && s[z] == '0' && s[z + 1] == '.') s.erase(z, 1);
-        }
+      case Storage::kFloat:
+        // Packed lists drop the 0 before the point: a baked face's points and normals are mostly
+        // below 1 (a ninth of a number's characters).
+        if (o_.pack_numbers) appendFloatPacked(s, v.floats()[i]);
+        else appendFloat(s, v.floats()[i]);
         break;
-      }
       case Storage::kDouble: appendDouble(s, v.doubles()[i]); break;
       case Storage::kInt: appendInt(s, v.ints()[i]); break;
       default: break;

@@ -98,34 +98,71 @@ std::vector<std::size_t> reduceLinear(const std::vector<float>& values, std::siz
   return reduceJoint(values, comps, std::vector<double>(comps, tolerance), nullptr, 0, frames);
 }
 
+namespace {
+// Keys by halving [a, b] (b is kept; a is already): a segment is kept while `fits(a, b)`, else
+// split at its middle frame and each half treated the same way, leftmost first, so keys come out
+// in increasing order (consecutive frames always fit).
+template <class Fits>
+void halveInto(std::size_t a, std::size_t b, const Fits& fits, std::vector<std::size_t>& keep) {
+  std::vector<std::pair<std::size_t, std::size_t>> todo = {{a, b}};
+  while (!todo.empty()) {
+    auto [x, y] = todo.back();
+    todo.pop_back();
+    if (fits(x, y)) {
+      keep.push_back(y);
+      continue;
+    }
+    const std::size_t m = (x + y) / 2;
+    todo.push_back({m, y});
+    todo.push_back({x, m});
+  }
+}
+
+// The farthest of the indices j + 1 .. n - 1 that `reaches` (j + 1 is taken to): by doubling,
+// then halving between the last index reached and the first not. Every index reached is larger
+// than the one before, so the last call that succeeds is the one for the answer.
+template <class Reaches>
+std::size_t farthest(std::size_t j, std::size_t n, const Reaches& reaches) {
+  std::size_t good = j + 1, bad = n;
+  for (std::size_t step = 2; j + step < n; step *= 2) {
+    if (!reaches(j + step)) {
+      bad = j + step;
+      break;
+    }
+    good = j + step;
+  }
+  if (bad == n && good + 1 < n) {
+    if (reaches(n - 1)) good = n - 1;
+    else bad = n - 1;
+  }
+  while (bad - good > 1) {
+    const std::size_t mid = (good + bad) / 2;
+    if (reaches(mid)) good = mid;
+    else bad = mid;
+  }
+  return good;
+}
+}  // namespace
+
 std::vector<std::size_t> reduceBisect(const std::vector<float>& values, std::size_t frames, std::size_t comps,
                                       double tolerance) {
   std::vector<std::size_t> keep;
   if (frames == 0) return keep;
   keep.push_back(0);
   if (frames == 1) return keep;
-  // Segments still to look at, the leftmost on top, so keys come out in increasing order.
-  std::vector<std::pair<std::size_t, std::size_t>> todo = {{0, frames - 1}};
-  while (!todo.empty()) {
-    auto [a, b] = todo.back();
-    todo.pop_back();
-    bool fits = true;
-    const double span = static_cast<double>(b - a);
-    for (std::size_t f = a + 1; f < b && fits; ++f) {
-      const double u = static_cast<double>(f - a) / span;
-      for (std::size_t k = 0; k < comps && fits; ++k) {
-        const double v0 = values[a * comps + k], v1 = values[b * comps + k];
-        fits = std::fabs(v0 + (v1 - v0) * u - values[f * comps + k]) <= tolerance;
-      }
-    }
-    if (fits) {
-      keep.push_back(b);
-      continue;
-    }
-    const std::size_t m = (a + b) / 2;
-    todo.push_back({m, b});
-    todo.push_back({a, m});
-  }
+  halveInto(0, frames - 1,
+            [&](std::size_t a, std::size_t b) {
+              const double span = static_cast<double>(b - a);
+              for (std::size_t f = a + 1; f < b; ++f) {
+                const double u = static_cast<double>(f - a) / span;
+                for (std::size_t k = 0; k < comps; ++k) {
+                  const double v0 = values[a * comps + k], v1 = values[b * comps + k];
+                  if (std::fabs(v0 + (v1 - v0) * u - values[f * comps + k]) > tolerance) return false;
+                }
+              }
+              return true;
+            },
+            keep);
   return keep;
 }
 
@@ -191,35 +228,14 @@ Pace reducePaced(const std::vector<float>& values, std::size_t frames, std::size
   };
   std::size_t i = 0;
   while (i + 1 < frames) {
-    std::size_t good = i + 1, bad = frames;
     best_s.clear();
     best_lo.clear();
     best_hi.clear();
-    for (std::size_t step = 2; i + step < frames; step *= 2) {
-      if (!fits(i, i + step)) {
-        bad = i + step;
-        break;
-      }
-      good = i + step;
+    const std::size_t good = farthest(i, frames, [&](std::size_t b) {
+      if (!fits(i, b)) return false;
       keep();
-    }
-    if (bad == frames && good != frames - 1) {
-      if (fits(i, frames - 1)) {
-        good = frames - 1;
-        keep();
-      } else {
-        bad = frames - 1;
-      }
-    }
-    while (bad - good > 1) {
-      const std::size_t mid = (good + bad) / 2;
-      if (fits(i, mid)) {
-        good = mid;
-        keep();
-      } else {
-        bad = mid;
-      }
-    }
+      return true;
+    });
     const double span = static_cast<double>(good - i);
     const std::size_t n = good - i - 1;  // frames between
     std::vector<double> at(n);
@@ -269,41 +285,12 @@ std::vector<std::size_t> reduceOnPace(const std::vector<float>& values, std::siz
   std::size_t j = 0;
   while (j + 1 < pk.size()) {
     if (fits(pk[j], pk[j + 1])) {
-      // The farthest pace key reached: by doubling, then halving.
-      std::size_t good = j + 1, bad = pk.size();
-      for (std::size_t step = 2; j + step < pk.size(); step *= 2) {
-        if (!fits(pk[j], pk[j + step])) {
-          bad = j + step;
-          break;
-        }
-        good = j + step;
-      }
-      if (bad == pk.size() && good + 1 < pk.size()) {
-        if (fits(pk[j], pk.back())) good = pk.size() - 1;
-        else bad = pk.size() - 1;
-      }
-      while (bad - good > 1) {
-        const std::size_t mid = (good + bad) / 2;
-        if (fits(pk[j], pk[mid])) good = mid;
-        else bad = mid;
-      }
-      keep.push_back(pk[good]);
-      j = good;
+      j = farthest(j, pk.size(), [&](std::size_t k) { return fits(pk[j], pk[k]); });
+      keep.push_back(pk[j]);
       continue;
     }
-    // Not even to the next pace key: halve the frames between (consecutive frames always fit).
-    std::vector<std::pair<std::size_t, std::size_t>> todo = {{pk[j], pk[j + 1]}};
-    while (!todo.empty()) {
-      auto [a, b] = todo.back();
-      todo.pop_back();
-      if (fits(a, b)) {
-        keep.push_back(b);
-        continue;
-      }
-      const std::size_t m = (a + b) / 2;
-      todo.push_back({m, b});
-      todo.push_back({a, m});
-    }
+    // Not even to the next pace key: the frames between, halved.
+    halveInto(pk[j], pk[j + 1], fits, keep);
     j = j + 1;
   }
   return keep;

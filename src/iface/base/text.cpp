@@ -11,6 +11,13 @@ void appendFloat(std::string& out, float v) {
   out.append(buf, res.ptr);
 }
 
+void appendFloatPacked(std::string& out, float v) {
+  const std::size_t at = out.size();
+  appendFloat(out, v);
+  const std::size_t z = at + (out[at] == '-' ? 1 : 0);
+  if (out.size() > z + 2 && out[z] == '0' && out[z + 1] == '.') out.erase(z, 1);
+}
+
 void appendDouble(std::string& out, double v) {
   char buf[40];
   auto res = std::to_chars(buf, buf + sizeof buf, v);

@@ -12,6 +12,9 @@ namespace iface {
 // Integral values print without a decimal point ("1", not "1.0"). Non-finite values print as
 // "0" would lose data, so callers must not pass them; they print as "nan"/"inf" for debugging.
 void appendFloat(std::string& out, float v);
+// The same without the 0 before the point ("-.42181", ".5"): the float syntax of VRML97 clause 5.3
+// allows it (the packed number lists of a baked face, WriteOptions::pack_numbers).
+void appendFloatPacked(std::string& out, float v);
 void appendDouble(std::string& out, double v);
 void appendInt(std::string& out, std::int64_t v);
 void appendHex(std::string& out, std::uint32_t v);  // "0x" + upper-case hex digits

@@ -27,17 +27,20 @@ std::string face(const std::string& z, const std::string& angle, const std::stri
          "] }\n";
 }
 
+// The root node DEF'd `name`, or nullptr.
+const Node* defIn(const Scene& s, const std::string& name) {
+  for (const Statement& st : s.root.statements)
+    if (st.kind == Statement::Kind::kNode && st.node->def_name == name) return st.node;
+  return nullptr;
+}
+
 struct Baked {
   std::vector<test::Parsed> keep;
   std::unique_ptr<FaceRig> rig;
   std::unique_ptr<Scene> scene;
   VrmlBakeReport report;
   DiagnosticSink sink;
-  const Node* def(const std::string& name) const {
-    for (const Statement& st : scene->root.statements)
-      if (st.kind == Statement::Kind::kNode && st.node->def_name == name) return st.node;
-    return nullptr;
-  }
+  const Node* def(const std::string& name) const { return defIn(*scene, name); }
 };
 
 // The rig of the face (canonical, lift, turn), the Transform's centre at `center`.
@@ -199,12 +202,6 @@ std::unique_ptr<LiftBake> bakeLift(const std::string& canonical, const std::stri
   b->scene = bakeToVrml(*b->rig, tl, o, &b->report, b->sink);
   EXPECT_TRUE(b->scene) << b->sink.formatAll();
   return b;
-}
-
-const Node* defIn(const Scene& s, const std::string& name) {
-  for (const Statement& st : s.root.statements)
-    if (st.kind == Statement::Kind::kNode && st.node->def_name == name) return st.node;
-  return nullptr;
 }
 
 // A lift that eases in, w = (f / 20)^2 over 21 frames, moves one point of the strip along a
