@@ -697,23 +697,24 @@ PYBIND11_MODULE(iface, m) {
   m.def(
       "bake_wrl",
       [](const FaceRig& rig, const py::object& weights, double fps, bool loop, bool compact, const std::string& parts,
-         bool pace) {
+         bool pace, bool grid) {
         anim::WeightTimeline tl = timelineFrom(rig, weights, fps);
         VrmlBakeOptions o;
+        o.grid = grid;
         o.loop = loop;
         o.compact = compact;
         o.pace = pace;
-        if (!meshPartsNamed(parts, o.parts)) raise("parts must be 'smaller', 'split' or 'whole', not '" + parts + "'");
+        if (!meshPartsNamed(parts, o.parts)) raise("parts must be 'smaller', 'split', 'shared' or 'whole', not '" + parts + "'");
         DiagnosticSink sink;
         auto scene = bakeToVrml(rig, tl, o, nullptr, sink);
         if (!scene) raise("the bake failed", sink);
         return py::bytes(writeVrml(*scene));
       },
       py::arg("rig"), py::arg("weights"), py::arg("fps") = 30.0, py::arg("loop") = false, py::arg("compact") = false,
-      py::arg("parts") = "smaller", py::arg("pace") = true,
+      py::arg("parts") = "smaller", py::arg("pace") = true, py::arg("grid") = true,
       "The animation (a (frames, expressions) weight array at fps) baked into VRML97 interpolators: .wrl bytes. "
-      "parts: moving meshes split where smaller, wherever possible ('split') or never ('whole'), as iface bake --parts; "
-      "pace=False: keyed by the clock, as iface bake --no-pace");
+      "parts: moving meshes split where smaller, wherever possible in parts by keys ('split') or as one still and one moving part ('shared'), or never ('whole'), as iface bake --parts; "
+      "pace=False: keyed by the clock, as iface bake --no-pace; grid=False: points as decimals, as iface bake --no-grid");
 #ifdef IFACE_HAVE_GLTF
   m.def(
       "bake_glb",

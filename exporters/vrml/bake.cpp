@@ -195,7 +195,10 @@ class VrmlBaker {
     for (const BakedMorph& morph : baked_.morphs) {
       if (morph.moved.empty()) continue;  // recoloured only (colors())
       setPace(morph);
+      grid_ = false;
+      browser_normals_ = o_.parts == VrmlBakeOptions::MeshParts::kShared;
       if (!splitMesh(morph)) wholeMesh(morph, pace_.keys);
+      browser_normals_ = false;
     }
   }
 
@@ -250,9 +253,15 @@ class VrmlBaker {
     event = pace_node_ == clock_ ? "fraction_changed" : "value_changed";
   }
 
+  // Where a Shape stands: in a grouping node's MFNode field, or among the root statements.
+  struct Holder {
+    std::vector<Node*>* list = nullptr;  // the MFNode field's nodes; nullptr at the root
+    bool found = false;
+  };
   // One CoordinateInterpolator (and NormalInterpolator for explicit normals) for the whole mesh,
   // at `kept` (the pace keys).
-  void wholeMesh(const BakedMorph& morph, const std::vector<std::size_t>& kept) {
+  void wholeMesh(const BakedMorph& morph, const std::vector<std::size_t>& kept, Holder* holder = nullptr,
+                 Node* shape = nullptr) {
     const RigMesh& mesh = rig_.meshes()[morph.mesh];
     const std::vector<std::uint32_t>& idx = morph.moved;
     Node* coord = keys_.by_key.at(mesh.key);
@@ -266,6 +275,15 @@ class VrmlBaker {
       for (std::size_t k = 0; k < idx.size(); ++k) pts[idx[k]] = Vec3(row[3 * k], row[3 * k + 1], row[3 * k + 2]);
       for (const Vec3& p : pts) values.insert(values.end(), {roundPos(p.x), roundPos(p.y), roundPos(p.z)});
       explicitNormals(coord, pts);
+    }
+    if (grid_ && holder && shape) {
+      std::vector<float> still;
+      still.reserve(mesh.points.size() * 3);
+      for (const Vec3& p : mesh.points) still.insert(still.end(), {roundPos(p.x), roundPos(p.y), roundPos(p.z)});
+      toGrid(still);
+      coord->set("point", FieldValue::ofFloats(FieldType::MFVec3f, still));
+      toGrid(values);
+      wrapInGrid(*holder, shape, mesh);
     }
     Node* ci = pacedInterpolator("CoordinateInterpolator", "IFACE_" + nameFor(mesh.key) + "_anim", kept, values);
     route(ci, "value_changed", coord, "set_point");
@@ -338,12 +356,82 @@ class VrmlBaker {
     return static_cast<float>(std::nearbyint(static_cast<double>(v) * s) / s);
   }
 
+  // ---- the grid: a split or whole-interpolated mesh's points written as whole numbers of its
+  // rounding step (1 / pos_scale_) from a centre on that grid, under a Transform of that scale and
+  // translation (clause 6.52: the Shape's points are in its coordinate system), so a number such as
+  // -.44564 is written -44564 less the centre's steps. The played points in scene units are the
+  // same numbers as the decimal form's (the centre is a whole number of steps), and every part of
+  // a mesh shares the one Transform, so the copies of a seam point are the same integers.
+  // Whole numbers of steps up to 2^24 are exact in a float; a mesh too large for that stays
+  // decimal.
+  static constexpr double kGridLimit = 16777216;  // 2^24. Unit: grid steps.
+  void setGrid(const RigMesh& mesh, const BakedMorph& morph) {
+    grid_ = o_.grid && !mesh.points.empty();
+    if (!grid_) return;
+    Vec3 lo = mesh.points[0], hi = lo;
+    for (const Vec3& p : mesh.points) {
+      lo = Vec3(std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z));
+      hi = Vec3(std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z));
+    }
+    const double l[3] = {lo.x, lo.y, lo.z}, h[3] = {hi.x, hi.y, hi.z};
+    for (int c = 0; c < 3; ++c) {
+      grid_origin_[c] = std::nearbyint(0.5 * (l[c] + h[c]) * pos_scale_);
+      // The points' steps from the centre, with room for the motion (the rig's offsets are far
+      // smaller than the mesh; the float limit is what matters).
+      grid_ = grid_ && std::isfinite(grid_origin_[c]) && (h[c] - l[c]) * pos_scale_ < kGridLimit / 2;
+    }
+    // Only where it is shorter: points of few decimals ("1 0 0") are shorter as they are. Measured
+    // on the still points and the moving points at the pace keys, as they would be written.
+    if (!grid_) return;
+    double decimal = 0, on_grid = 0;
+    auto count = [&](float v, int c) {
+      std::string a, b;
+      appendFloatPacked(a, roundPos(v));
+      appendFloatPacked(b, gridded(roundPos(v), c));
+      decimal += static_cast<double>(a.size());
+      on_grid += static_cast<double>(b.size());
+    };
+    for (const Vec3& p : mesh.points) {
+      count(p.x, 0);
+      count(p.y, 1);
+      count(p.z, 2);
+    }
+    for (std::size_t f : pace_.keys)
+      for (std::size_t i = 0; i < morph.points.comps; ++i)
+        count(morph.points.values[f * morph.points.comps + i], static_cast<int>(i % 3));
+    grid_ = on_grid < decimal;
+  }
+  // A position rounded by roundPos, as written: its grid steps from the centre (on the grid),
+  // else itself. `c` is the coordinate (0 x, 1 y, 2 z).
+  float gridded(float v, int c) const {
+    return grid_ ? static_cast<float>(std::nearbyint(static_cast<double>(v) * pos_scale_) - grid_origin_[c]) : v;
+  }
+  void toGrid(std::vector<float>& xyz) const {
+    if (!grid_) return;
+    for (std::size_t i = 0; i < xyz.size(); ++i) xyz[i] = gridded(xyz[i], static_cast<int>(i % 3));
+  }
+  // Puts the mesh's Shape under the Transform of its grid, where the Shape stood; the parts then
+  // go beside it there.
+  void wrapInGrid(Holder& holder, Node* shape, const RigMesh& mesh) {
+    if (!grid_) return;
+    Node* t = node("Transform", "IFACE_" + nameFor(mesh.key) + "_grid");
+    const auto step = static_cast<float>(1 / pos_scale_);
+    t->set("translation", FieldValue::ofFloats(FieldType::SFVec3f,
+                                               {static_cast<float>(grid_origin_[0] / pos_scale_), static_cast<float>(grid_origin_[1] / pos_scale_),
+                                                static_cast<float>(grid_origin_[2] / pos_scale_)}));
+    t->set("scale", FieldValue::ofFloats(FieldType::SFVec3f, {step, step, step}));
+    t->set("children", FieldValue::ofNodes(FieldType::MFNode, {shape}));
+    if (holder.list) {
+      std::replace(holder.list->begin(), holder.list->end(), shape, t);
+    } else {
+      for (Statement& st : scene_->root.statements)
+        if (st.kind == Statement::Kind::kNode && st.node == shape) st.node = t;
+    }
+    holder.list = &t->entry(static_cast<std::uint32_t>(t->findField("children")))->value.nodes();
+  }
+
   // ---- the split into parts
-  // Where a Shape stands: in a grouping node's MFNode field, or among the root statements.
-  struct Holder {
-    std::vector<Node*>* list = nullptr;  // the MFNode field's nodes; nullptr at the root
-    bool found = false;
-  };
+
   // The one place that holds `n`; found is false when it is held twice (USE) or only in an
   // SFNode field.
   Holder holderOf(const Node* n) {
@@ -390,6 +478,118 @@ class VrmlBaker {
         if (e.is_ref.empty() && e.value.storage() == Storage::kNode)
           for (Node* c : e.value.nodes()) count += c == n;
     return count;
+  }
+
+  // 3b's rule, for points and normals alike (docs/vrml-bake.md, "Moving parts"): in each part,
+  // the tracks only it holds are reduced together on the pace, keeping the keys of the tracks it
+  // shares with another part (each of those follows its own keys in both), and take the part's
+  // keys and their sampled values (rounded by `round`) as their own, where those are fewer than
+  // the union of their own keys. `members[p]`: the members (points or normal groups) of part p,
+  // in any order and repeated; `slot[m]`: member m's track, or -1 when it never changes;
+  // `track(k, f, c)`: component c of track k at frame f.
+  template <class Track, class Round>
+  void keyPartsTogether(std::vector<std::vector<std::size_t>>& members, const std::vector<int>& slot,
+                        std::vector<std::vector<std::size_t>>& own, std::vector<std::vector<float>>& own_values,
+                        double tolerance, const Track& track, const Round& round) const {
+    if (!o_.pace) return;
+    std::vector<int> holders(slot.size(), 0);
+    for (std::vector<std::size_t>& pm : members) {
+      std::sort(pm.begin(), pm.end());
+      pm.erase(std::unique(pm.begin(), pm.end()), pm.end());
+      for (std::size_t m : pm) ++holders[m];
+    }
+    for (const std::vector<std::size_t>& pm : members) {
+      std::vector<std::size_t> inner, required;
+      std::set<std::size_t> all;
+      for (std::size_t m : pm) {
+        if (slot[m] < 0) continue;
+        const std::vector<std::size_t>& ks = own[static_cast<std::size_t>(slot[m])];
+        all.insert(ks.begin(), ks.end());
+        if (holders[m] == 1) inner.push_back(static_cast<std::size_t>(slot[m]));
+        else required.insert(required.end(), ks.begin(), ks.end());
+      }
+      if (inner.size() < 2) continue;
+      std::sort(required.begin(), required.end());
+      required.erase(std::unique(required.begin(), required.end()), required.end());
+      std::vector<float> together(frames_ * 3 * inner.size());
+      for (std::size_t f = 0; f < frames_; ++f)
+        for (std::size_t i = 0; i < inner.size(); ++i)
+          for (int c = 0; c < 3; ++c) together[(f * inner.size() + i) * 3 + static_cast<std::size_t>(c)] = track(inner[i], f, c);
+      const std::vector<std::size_t> joint = reduceOnPace(together, frames_, 3 * inner.size(), tolerance, pace_, required);
+      if (joint.size() >= all.size()) continue;
+      for (std::size_t k : inner) {
+        own[k] = joint;
+        own_values[k].clear();
+        for (std::size_t f : joint)
+          for (int c = 0; c < 3; ++c) own_values[k].push_back(round(track(k, f, c)));
+      }
+    }
+  }
+
+  // The two-part form's still normals where the still part meets the moving one: there the
+  // moving part's normals are the browser's, made from its own faces only (clause 6.23), so a
+  // still corner at a point the moving part shares takes the normal of the moving faces around
+  // that point (area-weighted, those within the crease angle of its own face, as cornerNormals
+  // does), and the shading does not step at the seam. The faces round such a point never move
+  // (a face is still only when no point of a face around it moves), so neither normal changes.
+  // That normal is off the point's own, made from all the faces around it, by the bend of the
+  // surface there; where it is off by more than kSeamBend, the still faces at that point join the
+  // moving part (their points then written at its keys), until no seam point bends more or after
+  // kSeamRounds rounds: that is what this does without `normals`; with them, it takes the moving
+  // faces as they are and sets the still corners at the seam. Measured on the sample skin: its
+  // seam normals bend by 1.9 degrees on average, 4.6 at most (33 without the growth, where the
+  // seam ran along the brows; 3 degrees as the bound made a moving part of 3,517 points instead
+  // of 2,794, the demo minute 26.2 MB instead of 21.9: docs/vrml-bake.md).
+  static constexpr double kSeamBend = 0.0873;  // 5 degrees. Unit: radians.
+  static constexpr int kSeamRounds = 64;  // Unit: rings of faces.
+  static void meetTheMovingPart(const Node& ifs, const std::vector<std::vector<std::int32_t>>& faces,
+                                std::vector<bool>& face_moves, const std::vector<std::size_t>& corner_start,
+                                const std::vector<Vec3>& pts, std::vector<Vec3>* normals) {
+    if (!ifs.value("normalPerVertex").asBool()) return;  // one normal per face: its own alone
+    const float crease = ifs.value("creaseAngle").asFloat();
+    const float flip = ifs.value("ccw").asBool() ? 1.0f : -1.0f;
+    std::vector<Vec3> face_normal(faces.size());  // Newell's vectors (area-weighted)
+    for (std::size_t g = 0; g < faces.size(); ++g) {
+      Vec3 nv;
+      const auto& fc = faces[g];
+      for (std::size_t i = 0; i < fc.size(); ++i) {
+        const Vec3& a = pts[static_cast<std::size_t>(fc[i])];
+        const Vec3& b = pts[static_cast<std::size_t>(fc[(i + 1) % fc.size()])];
+        nv = nv + Vec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+      }
+      face_normal[g] = nv * flip;
+    }
+    std::vector<std::vector<std::size_t>> faces_at(pts.size());
+    for (std::size_t g = 0; g < faces.size(); ++g)
+      for (std::int32_t v : faces[g]) faces_at[static_cast<std::size_t>(v)].push_back(g);
+    auto within = [&](std::size_t f, std::size_t g) {
+      const Vec3 a = normalize(face_normal[f]), b = normalize(face_normal[g]);
+      return g == f || std::acos(std::clamp(static_cast<double>(dot(a, b)), -1.0, 1.0)) < crease;
+    };
+    for (int round = 0; round < (normals ? 1 : kSeamRounds); ++round) {
+      std::vector<std::size_t> join;
+      for (std::size_t f = 0; f < faces.size(); ++f) {
+        if (face_moves[f]) continue;
+        for (std::size_t c = 0; c < faces[f].size(); ++c) {
+          const auto v = static_cast<std::size_t>(faces[f][c]);
+          Vec3 moving, all;
+          for (std::size_t g : faces_at[v])
+            if (within(f, g)) {
+              all = all + face_normal[g];
+              if (face_moves[g]) moving = moving + face_normal[g];
+            }
+          if (length(moving) == 0) continue;
+          if (normals) {
+            (*normals)[corner_start[f] + c] = normalize(moving);
+          } else if (std::acos(std::clamp(static_cast<double>(dot(normalize(moving), normalize(all))), -1.0, 1.0)) > kSeamBend) {
+            join.push_back(f);
+            break;
+          }
+        }
+      }
+      if (join.empty()) break;
+      for (std::size_t f : join) face_moves[f] = true;
+    }
   }
 
   // Splits a moving mesh into parts (docs/vrml-bake.md, "Moving parts"), or interpolates it whole
@@ -468,6 +668,7 @@ class VrmlBaker {
       }
     }
     if (cornerNormals(*ifs, mesh.points).empty()) return false;
+    setGrid(mesh, morph);
 
     // 1. Each moving point's own keys (within the reduction tolerance) and its values there,
     // rounded: the piecewise-linear curve L_v the point follows in every part that holds it.
@@ -530,15 +731,27 @@ class VrmlBaker {
     std::map<std::pair<bool, int>, std::size_t> part_of_class;
     std::vector<std::vector<std::size_t>> part_faces;
     std::vector<bool> part_moves;
+    std::vector<bool> face_moves(faces.size(), false);
+    for (std::size_t fi = 0; fi < faces.size(); ++fi)
+      for (std::int32_t i : faces[fi]) {
+        const auto v = static_cast<std::size_t>(i);
+        face_moves[fi] = face_moves[fi] || std::find(ring[v].begin(), ring[v].end(), true) != ring[v].end();
+      }
+    // The two-part form's moving part (the browser's normals, below): every face that moves or
+    // touches one that does, and the still faces where its seam would bend the shading.
+    std::vector<bool> shared_moves = face_moves;
+    if (o_.parts == VrmlBakeOptions::MeshParts::kSmaller || o_.parts == VrmlBakeOptions::MeshParts::kShared)
+      meetTheMovingPart(*ifs, faces, shared_moves, {}, still, nullptr);
     for (std::size_t fi = 0; fi < faces.size(); ++fi) {
-      bool any = false;
+      const bool any = browser_normals_ ? shared_moves[fi] : face_moves[fi];
       std::size_t most = 0;
       for (std::int32_t i : faces[fi]) {
         const auto v = static_cast<std::size_t>(i);
-        any = any || std::find(ring[v].begin(), ring[v].end(), true) != ring[v].end();
         if (slot[v] >= 0) most = std::max(most, own[static_cast<std::size_t>(slot[v])].size());
       }
-      const int band = any && most > 0 ? static_cast<int>(std::log2(static_cast<double>(most)) * bands_per_doubling) : -1;
+      const int band = browser_normals_ ? (any ? 0 : -1)
+                       : any && most > 0 ? static_cast<int>(std::log2(static_cast<double>(most)) * bands_per_doubling)
+                                         : -1;
       auto [it, fresh] = part_of_class.try_emplace({any, band}, part_faces.size());
       if (fresh) {
         part_faces.emplace_back();
@@ -546,6 +759,24 @@ class VrmlBaker {
       }
       part_faces[it->second].push_back(fi);
     }
+    // 3b. Each part's point keys (on a pace). A point that only one part holds needs to play the
+    // same nowhere else, so the points a part alone holds are reduced together (all their tracks
+    // within the tolerance between the same keys) instead of each on its own: their own keys
+    // scatter over the pace keys, and the part, keyed at all of them, writes every point at
+    // their union. The keys of the points on its seams are kept (each follows its own curve in
+    // both parts that hold it), and no segment reaches past one. A point alone in its part then
+    // follows the part's keys at its sampled values; where the union of the points' own keys is
+    // the fewer, they stay.
+    {
+      std::vector<std::vector<std::size_t>> part_points(part_faces.size());
+      for (std::size_t p = 0; p < part_faces.size(); ++p)
+        for (std::size_t fi : part_faces[p])
+          for (std::int32_t i : faces[fi]) part_points[p].push_back(static_cast<std::size_t>(i));
+      keyPartsTogether(part_points, slot, own, own_values, reductionTolerance(),
+                       [&](std::size_t k, std::size_t f, int c) { return morph.points.values[f * 3 * nm + 3 * k + static_cast<std::size_t>(c)]; },
+                       [&](float v) { return roundPos(v); });
+    }
+
     // Corner numbering of splitFaces order (cornerNormals' order).
     std::vector<std::size_t> corner_start(faces.size() + 1, 0);
     for (std::size_t fi = 0; fi < faces.size(); ++fi) corner_start[fi + 1] = corner_start[fi] + faces[fi].size();
@@ -565,7 +796,8 @@ class VrmlBaker {
       return cornerNormals(*ifs, pose);
     };
     auto rounded = [](const Vec3& v) { return Vec3(roundNormal(v.x), roundNormal(v.y), roundNormal(v.z)); };
-    const std::vector<Vec3> still_normals = cornerNormals(*ifs, still);
+    std::vector<Vec3> still_normals = cornerNormals(*ifs, still);
+    if (browser_normals_) meetTheMovingPart(*ifs, faces, shared_moves, corner_start, still, &still_normals);
     std::vector<std::uint64_t> sig(corners, 1469598103934665603ull);
     std::vector<bool> changes(corners, false);
     auto mix = [&](std::size_t c, const Vec3& nv) {
@@ -575,7 +807,11 @@ class VrmlBaker {
       }
     };
     const bool any_moves = std::find(part_moves.begin(), part_moves.end(), true) != part_moves.end();
-    for (std::size_t f = 0; any_moves && f < frames_; ++f) {
+    // With the browser's normals only the still part has normals of its own, and they never
+    // change: corners share a normal where the written vectors agree.
+    if (browser_normals_)
+      for (std::size_t c = 0; c < corners; ++c) mix(c, rounded(still_normals[c]));
+    for (std::size_t f = 0; any_moves && !browser_normals_ && f < frames_; ++f) {
       const std::vector<Vec3> nv = meshNormals(f);
       for (std::size_t c = 0; c < corners; ++c) {
         const Vec3 r = rounded(nv[c]), r0 = rounded(still_normals[c]);
@@ -616,6 +852,15 @@ class VrmlBaker {
         for (std::size_t f : nown[k])
           for (int c = 0; c < 3; ++c) nown_values[k].push_back(roundNormal(tracks[k][3 * f + c]));
       }
+      // The normals one part alone holds are reduced together, as its points are (3b), keeping
+      // the keys of the normals it shares with another part.
+      std::vector<std::vector<std::size_t>> part_groups(part_faces.size());
+      for (std::size_t p = 0; p < part_faces.size(); ++p)
+        for (std::size_t fi : part_faces[p])
+          for (std::size_t c = corner_start[fi]; c < corner_start[fi + 1]; ++c) part_groups[p].push_back(corner_group[c]);
+      keyPartsTogether(part_groups, gslot, nown, nown_values, ntol,
+                       [&](std::size_t k, std::size_t f, int c) { return tracks[k][3 * f + static_cast<std::size_t>(c)]; },
+                       [](float v) { return roundNormal(v); });
     }
     // A group's normal at a frame: the arc between its own keys around it (clause 6.31).
     auto normalAt = [&](std::size_t g, std::size_t f) -> Vec3 {
@@ -673,7 +918,9 @@ class VrmlBaker {
         appendFloatPacked(s, v);
         return static_cast<double>(s.size() + 1);
       };
-      auto point_chars = [&](std::uint32_t v) { return chars(still[v].x) + chars(still[v].y) + chars(still[v].z); };
+      auto point_chars = [&](std::uint32_t v) {
+        return chars(gridded(still[v].x, 0)) + chars(gridded(still[v].y, 1)) + chars(gridded(still[v].z, 2));
+      };
       auto key_chars = [&](const std::vector<std::size_t>& ks) {
         double c = 0;
         for (std::size_t f : ks) c += chars(place_fraction_[f]);
@@ -705,14 +952,59 @@ class VrmlBaker {
       double pc = 0;
       for (std::uint32_t v = 0; v < n; ++v) pc += point_chars(v);
       const double whole = kInterpolatorChars + pc * static_cast<double>(1 + kept.size()) + key_chars(kept);
-      if (whole <= split) {
-        wholeMesh(morph, kept);
+      // Two parts, the browser's normals in the moving one: every face that moves or touches one
+      // that does in one part, whose seam with the still part is of points whose faces all stay
+      // still, so its normals there never change; no moving seam, so no normal needs keys. The
+      // moving points are keyed together (3b), the still part's normals written once.
+      double shared = 0;
+      if (!browser_normals_) {
+        std::vector<bool> in_moving(n, false), in_still(n, false);
+        double ic = 0, nc = 0;
+        for (std::size_t fi = 0; fi < faces.size(); ++fi)
+          for (std::size_t c = 0; c < faces[fi].size(); ++c) {
+            const auto v = static_cast<std::size_t>(faces[fi][c]);
+            if (shared_moves[fi]) {
+              in_moving[v] = true;
+              continue;
+            }
+            ic += index_chars(v);  // a normalIndex entry about as long as the point's own index
+            if (!in_still[v]) {
+              const Vec3 r = rounded(still_normals[corner_start[fi] + c]);
+              nc += chars(r.x) + chars(r.y) + chars(r.z);
+            }
+            in_still[v] = true;
+          }
+        std::vector<std::size_t> moving_keys;
+        if (o_.pace) {
+          moving_keys = reduceOnPace(morph.points.values, frames_, 3 * nm, reductionTolerance(), pace_);
+        } else {
+          std::set<std::size_t> u;
+          for (const auto& ks : own) u.insert(ks.begin(), ks.end());
+          moving_keys.assign(u.begin(), u.end());
+        }
+        double mc = 0, sc = 0;
+        for (std::uint32_t v = 0; v < n; ++v) {
+          if (in_moving[v]) mc += point_chars(v);
+          if (in_still[v]) sc += point_chars(v);
+        }
+        shared = 2 * kPartChars + kInterpolatorChars + mc * static_cast<double>(1 + moving_keys.size()) +
+                 key_chars(moving_keys) + sc + nc + ic;
+      }
+      if (whole <= split && (shared == 0 || whole <= shared)) {
+        wholeMesh(morph, kept, &holder, shape);
         return true;
+      }
+      if (shared > 0 && shared < split) {
+        browser_normals_ = true;
+        const bool done = splitMesh(morph);
+        browser_normals_ = false;
+        return done;
       }
     }
 
     // 5. The nodes: the mesh's own Shape, IndexedFaceSet and Coordinate hold the first part; the
     // others are new Shapes beside it sharing its Appearance.
+    wrapInGrid(holder, shape, mesh);
     Node* appearance = shape->child("appearance");
     if (appearance && appearance->def_name.empty() && parts.size() > 1)
       appearance->def_name = uniqueName("IFACE_" + nameFor(keys_.key_of.at(shape)) + "_appearance");
@@ -729,6 +1021,8 @@ class VrmlBaker {
         if (appearance) s->set("appearance", FieldValue::ofNodes(FieldType::SFNode, {appearance}));
         face_set = node("IndexedFaceSet");
         for (const char* f : {"ccw", "solid", "convex", "colorPerVertex"}) face_set->set(f, ifs->value(f));
+        if (browser_normals_ && part_moves[p])
+          for (const char* f : {"creaseAngle", "normalPerVertex"}) face_set->set(f, ifs->value(f));
         s->set("geometry", FieldValue::ofNodes(FieldType::SFNode, {face_set}));
         part_coord = node("Coordinate", base + "_part" + std::to_string(p));
         face_set->set("coord", FieldValue::ofNodes(FieldType::SFNode, {part_coord}));
@@ -761,6 +1055,7 @@ class VrmlBaker {
         ci.push_back(-1);
         ni.push_back(-1);
       }
+      toGrid(pts);
       part_coord->set("point", FieldValue::ofFloats(FieldType::MFVec3f, pts));
       face_set->set("coordIndex", FieldValue::ofInts(FieldType::MFInt32, ci));
       if (part_color) {
@@ -789,17 +1084,24 @@ class VrmlBaker {
         const Vec3 r = rounded(still_normals[group_corner[g]]);
         nv0.insert(nv0.end(), {r.x, r.y, r.z});
       }
-      Node* normal = node("Normal", pt.normal_keys.empty() ? "" : base + "_normals" + (p ? std::to_string(p) : ""));
-      normal->set("vector", FieldValue::ofFloats(FieldType::MFVec3f, nv0));
-      face_set->set("normal", FieldValue::ofNodes(FieldType::SFNode, {normal}));
-      face_set->set("normalIndex", FieldValue::ofInts(FieldType::MFInt32, ni));
-      face_set->set("normalPerVertex", FieldValue::ofBool(true));
+      // The moving part of the two-part form has the browser's normals (clause 6.23, from its
+      // creaseAngle); every other part its own.
+      const bool browsers = browser_normals_ && part_moves[p];
+      Node* normal = nullptr;
+      if (!browsers) {
+        normal = node("Normal", pt.normal_keys.empty() ? "" : base + "_normals" + (p ? std::to_string(p) : ""));
+        normal->set("vector", FieldValue::ofFloats(FieldType::MFVec3f, nv0));
+        face_set->set("normal", FieldValue::ofNodes(FieldType::SFNode, {normal}));
+        face_set->set("normalIndex", FieldValue::ofInts(FieldType::MFInt32, ni));
+        face_set->set("normalPerVertex", FieldValue::ofBool(true));
+      }
       if (report_) {
         VrmlBakeReport::Part rp;
         rp.mesh = mesh.key;
         rp.points = pt.points.size();
         rp.keys = pt.keys.size();
         rp.normal_keys = pt.normal_keys.size();
+        rp.browser_normals = browsers;
         report_->parts.push_back(rp);
       }
       if (!pt.keys.empty()) {
@@ -810,10 +1112,11 @@ class VrmlBaker {
             const Vec3 q = at(v, f);
             values.insert(values.end(), {roundPos(q.x), roundPos(q.y), roundPos(q.z)});
           }
+        toGrid(values);
         route(pacedInterpolator("CoordinateInterpolator", base + "_anim" + (p ? std::to_string(p) : ""), pt.keys, values),
               "value_changed", part_coord, "set_point");
       }
-      if (!pt.normal_keys.empty()) {
+      if (normal && !pt.normal_keys.empty()) {
         std::vector<float> values;
         values.reserve(pt.normal_keys.size() * pt.groups.size() * 3);
         for (std::size_t f : pt.normal_keys)
@@ -1195,6 +1498,9 @@ class VrmlBaker {
   std::uint32_t pace_mesh_ = 0;
   std::vector<float> place_fraction_;
   Node* pace_node_ = nullptr;
+  bool grid_ = false;              // the mesh being written is on its grid (setGrid)
+  bool browser_normals_ = false;   // splitMesh is writing the two-part form (the browser's normals)
+  double grid_origin_[3] = {0, 0, 0};  // its centre. Unit: grid steps (1 / pos_scale_ scene units).
   int decimals_ = 9;       // of the written points. Unit: decimal places.
   double pos_scale_ = 1e9;  // 10^decimals_
 };
@@ -1205,6 +1511,7 @@ bool meshPartsNamed(std::string_view name, VrmlBakeOptions::MeshParts& out) {
   using MP = VrmlBakeOptions::MeshParts;
   if (name == "smaller") out = MP::kSmaller;
   else if (name == "split") out = MP::kSplit;
+  else if (name == "shared") out = MP::kShared;
   else if (name == "whole") out = MP::kWhole;
   else return false;
   return true;

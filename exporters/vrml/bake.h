@@ -25,23 +25,31 @@ struct VrmlBakeOptions {
   // expression ScalarInterpolator weights (needs an ECMAScript browser; much smaller files).
   bool compact = false;
   // The plain form's moving meshes (docs/vrml-bake.md, "Moving parts"): split into parts when
-  // that writes fewer characters than one interpolator for the whole mesh (kSmaller), always
-  // where the face set allows it (kSplit), or never (kWhole: the scene's shapes as they are, the
-  // browser making the normals).
-  enum class MeshParts { kSmaller, kSplit, kWhole };
+  // that writes fewer characters than one interpolator for the whole mesh (kSmaller: the smallest
+  // of the whole mesh, its parts by keys with their own normals, and the shared form), always
+  // into parts by keys where the face set allows it (kSplit), always into the shared form where
+  // it allows it (kShared: a still part with its own normals and one moving part with the
+  // browser's), or never (kWhole: the scene's shapes as they are, the browser making the
+  // normals).
+  enum class MeshParts { kSmaller, kSplit, kShared, kWhole };
   MeshParts parts = MeshParts::kSmaller;
   // The plain form's moving meshes keyed along their paths (docs/vrml-bake.md, "Paced keys"): a
   // ScalarInterpolator per mesh takes the clock's fraction to the place along the path that its
   // Coordinate- and NormalInterpolators are keyed at, so that keys are needed where the path
   // turns, not where its speed changes. False: keyed by the clock (iface bake --no-pace).
   bool pace = true;
+  // The plain form's split or whole-interpolated moving meshes written on the grid of their
+  // rounding (docs/vrml-bake.md, "Moving parts", 4): integers of grid steps from a centre, under
+  // a Transform that scales them back, so each number is its digits alone. False: decimal scene
+  // units (iface bake --no-grid).
+  bool grid = true;
   // For bakeToVrml from a timeline: the tolerances of the bake stage (points and translations
   // within tolerance.position of the face's size, rotations, scales, colours; the compact form's
   // weight curves within tolerance.weight).
   BakeTolerance tolerance;
 };
 
-// The MeshParts an option names ("smaller", "split", "whole"; iface bake --parts, the Python
+// The MeshParts an option names ("smaller", "split", "shared", "whole"; iface bake --parts, the Python
 // module's parts=); false for any other name.
 bool meshPartsNamed(std::string_view name, VrmlBakeOptions::MeshParts& out);
 
@@ -61,6 +69,7 @@ struct VrmlBakeReport {
     std::size_t normal_keys = 0;  // of its NormalInterpolator; 0: its normals never change
     bool whole = false;           // the mesh kept whole (one part; the browser's normals unless the
                                   // face set has its own, which then follow at normal_keys)
+    bool browser_normals = false;  // a moving part without normals of its own: the browser's
   };
   std::vector<Part> parts;
 };

@@ -44,10 +44,14 @@ int runBake(int argc, char** argv) {
                                                      "(smaller; needs ECMAScript)"});
   opts.push_back({"--parts", "", true, false, "HOW",
                   ".wrl: moving meshes split into parts that move and parts that do not where that is smaller "
-                  "(smaller, the default), wherever the face set allows it (split), or never (whole)"});
+                  "(smaller, the default), wherever the face set allows it, in parts by keys with their own normals "
+                  "(split) or as one still and one moving part with the browser's normals (shared), or never (whole)"});
   opts.push_back({"--no-pace", "", false, false, "",
                   ".wrl: key the moving meshes by the clock, without the ScalarInterpolator per mesh that plays "
                   "them along their paths (larger; docs/vrml-bake.md, Paced keys)"});
+  opts.push_back({"--no-grid", "", false, false, "",
+                  ".wrl: write the moving meshes' points as decimals in scene units, not as whole numbers of their "
+                  "rounding step under a scaling Transform (larger; docs/vrml-bake.md, Moving parts)"});
   Args args("bake",
             "RIG --actions FILE... [--expressions FILE...] --script FILE [--fps N] [--duration S] [--seed N] "
             "-o OUT.glb|OUT.gltf|OUT.wrl|OUT.wrl.gz",
@@ -78,13 +82,15 @@ int runBake(int argc, char** argv) {
     if (!t || *t < 0) return args.usageError(std::string(name) + " needs a number >= 0");
     *field = *t;
   }
-  if (!to_vrml && (args.has("--loop") || args.has("--compact") || args.has("--parts") || args.has("--no-pace")))
-    return args.usageError("--loop, --compact, --parts and --no-pace are for .wrl output");
+  if (!to_vrml && (args.has("--loop") || args.has("--compact") || args.has("--parts") || args.has("--no-pace") ||
+                   args.has("--no-grid")))
+    return args.usageError("--loop, --compact, --parts, --no-pace and --no-grid are for .wrl output");
   if (args.has("--no-pace") && args.has("--compact")) return args.usageError("--no-pace is for the plain form, not --compact");
+  if (args.has("--no-grid") && args.has("--compact")) return args.usageError("--no-grid is for the plain form, not --compact");
   VrmlBakeOptions::MeshParts parts = VrmlBakeOptions::MeshParts::kSmaller;
   if (args.has("--parts")) {
     const std::string how = args.get("--parts");
-    if (!meshPartsNamed(how, parts)) return args.usageError("--parts takes smaller, split or whole, not '" + how + "'");
+    if (!meshPartsNamed(how, parts)) return args.usageError("--parts takes smaller, split, shared or whole, not '" + how + "'");
     if (args.has("--compact")) return args.usageError("--parts is for the plain form, not --compact");
   }
 #if IFACE_HAVE_GLTF
@@ -110,6 +116,7 @@ int runBake(int argc, char** argv) {
     vo.compact = args.has("--compact");
     vo.parts = parts;
     vo.pace = !args.has("--no-pace");
+    vo.grid = !args.has("--no-grid");
     vo.tolerance = tolerance;
     VrmlBakeReport report;
     auto scene = bakeToVrml(*in.rig, tl, vo, &report, sink);
@@ -130,6 +137,8 @@ int runBake(int argc, char** argv) {
         if (p.whole)
           std::fprintf(stderr, "  %s: whole, %zu points, %zu keys, %s\n", p.mesh.c_str(), p.points, p.keys,
                        p.normal_keys ? "its own normals at the same keys" : "the browser's normals");
+        else if (p.browser_normals)
+          std::fprintf(stderr, "  %s: %zu points, %zu keys, the browser's normals\n", p.mesh.c_str(), p.points, p.keys);
         else std::fprintf(stderr, "  %s: %zu points, %zu keys, %zu normal keys\n", p.mesh.c_str(), p.points, p.keys, p.normal_keys);
       }
     return kExitOk;

@@ -219,8 +219,10 @@ TEST_F(BakeWrl, GzipOutputIsTheSameFileCompressed) {
 
 // Clause 6.23's crease normal of corner (face f, point v), computed here: the area-weighted
 // normals (Newell vectors) of the faces around v whose angle to f's is below the crease angle.
+// With `only`, just the faces it marks count (f itself too only when marked).
 Vec3 creaseNormal(const std::vector<std::vector<std::int32_t>>& faces, const std::vector<std::vector<std::size_t>>& faces_at,
-                  const std::vector<Vec3>& pts, std::size_t f, std::size_t v, float crease) {
+                  const std::vector<Vec3>& pts, std::size_t f, std::size_t v, float crease,
+                  const std::vector<bool>* only = nullptr) {
   auto newell = [&](std::size_t g) {
     Vec3 n;
     const auto& fc = faces[g];
@@ -235,6 +237,7 @@ Vec3 creaseNormal(const std::vector<std::vector<std::int32_t>>& faces, const std
   Vec3 sum;
   for (std::size_t g : faces_at[v]) {
     const Vec3 ng = newell(g);
+    if (only && !(*only)[g]) continue;
     if (g == f || std::acos(std::clamp(static_cast<double>(dot(nf, normalize(ng))), -1.0, 1.0)) < crease) sum = sum + ng;
   }
   return normalize(sum);
@@ -256,7 +259,7 @@ struct PartPoint {
 // Both ways of writing the moving meshes: the default, which splits the skin and keeps the lips,
 // teeth and eyelids whole (smaller so), and `--parts split`, which splits all of them.
 class BakeWrlParts : public BakeWrl, public ::testing::WithParamInterface<const char*> {};
-INSTANTIATE_TEST_SUITE_P(Forms, BakeWrlParts, ::testing::Values("smaller", "split"));
+INSTANTIATE_TEST_SUITE_P(Forms, BakeWrlParts, ::testing::Values("smaller", "split", "shared"));
 
 TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
   const std::string form = GetParam();
@@ -277,6 +280,16 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
   const Scene& canonical = rig->canonicalScene();
   NodeKeys ckeys = computeNodeKeys(canonical);
   NodeKeys keys = computeNodeKeys(*baked);
+  // A baked Coordinate's points in its rig mesh's own frame: the bake may put a mesh under a
+  // Transform of its own (its grid: whole numbers of its rounding step, docs/vrml-bake.md), so a
+  // baked point goes through the baked scene's matrix of its face set and back through the
+  // canonical scene's matrix of the mesh, both at rest (clause 6.52).
+  std::map<std::string, Mat4> canon_world, baked_world, to_mesh;
+  for (const DrawItem& d : flattenScene(canonical))
+    if (d.geometry && d.geometry->child("coord")) canon_world[ckeys.key_of.at(d.geometry->child("coord"))] = d.world;
+  for (const DrawItem& d : flattenScene(*baked))
+    if (d.geometry && d.geometry->child("coord")) baked_world[keys.key_of.at(d.geometry->child("coord"))] = d.world;
+  std::size_t gridded = 0;
   std::set<std::string> routed;  // Coordinates that an interpolator drives
   for (const Statement& st : baked->root.statements)
     if (st.kind == Statement::Kind::kRoute && st.route->to_event == "set_point") routed.insert(st.route->to_node);
@@ -299,9 +312,13 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
     std::vector<bool> covered(mesh.points.size(), false);
     std::size_t moving_points = 0, points = 0;
     for (const std::string& ck : coords) {
+      Mat4 back;
+      ASSERT_TRUE(canon_world.at(mesh.key).inverse(back));
+      const Mat4& m2 = to_mesh[ck] = back * baked_world.at(ck);
+      gridded += std::fabs(m2.m[0] - 1) > 1e-3;
       const auto& f = keys.by_key.at(ck)->value("point").floats();
       for (std::size_t i = 0; 3 * i + 2 < f.size(); ++i) {
-        Vec3 p(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+        Vec3 p = m2.transformPoint(Vec3(f[3 * i], f[3 * i + 1], f[3 * i + 2]));
         PartPoint q{ck, i, 0, {}};
         for (std::size_t k = 0; k < mesh.points.size(); ++k)
           if (length(mesh.points[k] - p) <= 2e-5) q.candidates.push_back(k);
@@ -319,14 +336,18 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
       EXPECT_LT(moving_points, points * 3 / 4) << moving_points << " of " << points;
     }
   }
-  if (form == "split") {
+  // The meshes are written on their grids (integers under a Transform): the points compared below
+  // go through it.
+  EXPECT_GT(gridded, 0u);
+  if (form == "split" || form == "shared") {
     // The skin and the four eyelids in parts (the lips move all over: one part each, in bands of
     // keys a factor of four wide on their paces).
     EXPECT_GE(split_meshes, 5u);
   } else {
-    // Over these four seconds every moving mesh is smaller whole (over the demo minute the skin
-    // is split: docs/vrml-bake.md, Sizes); the parts' seams are checked with `--parts split`.
-    EXPECT_GE(whole_meshes, 4u);  // the lips, the teeth and the upper eyelids at least
+    // Over these four seconds the skin is smallest in the shared form, and the lips, the teeth
+    // and the upper eyelids whole (docs/vrml-bake.md, Sizes); the parts' seams by keys are
+    // checked with `--parts split`.
+    EXPECT_GE(whole_meshes, 4u);
   }
   // Coincident points: the one whose pose the part point follows at three frames where they differ.
   {
@@ -350,7 +371,8 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
           double d = 0;
           for (std::size_t i = 0; i < 3; ++i) {
             const auto& f = ks[i].by_key.at(q.coord)->value("point").floats();
-            d += length(Vec3(f[3 * q.index], f[3 * q.index + 1], f[3 * q.index + 2]) - poses[i].points[m][k]);
+            d += length(to_mesh.at(q.coord).transformPoint(Vec3(f[3 * q.index], f[3 * q.index + 1], f[3 * q.index + 2])) -
+                        poses[i].points[m][k]);
           }
           if (d < best) {
             best = d;
@@ -364,8 +386,8 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
   // Sampled at every fifth frame and half-way between frames: each part point within the
   // tolerance of the rig's pose (at frames), and the copies of a seam point in world space equal
   // (within the two roundings of the written numbers, 2 x 0.5e-5 scene units) at every time.
-  double worst = 0, worst_seam = 0, worst_normal = 0;
-  std::size_t seams = 0, normals_checked = 0;
+  double worst = 0, worst_seam = 0, worst_normal = 0, worst_bend = 0;  // bend: radians
+  std::size_t seams = 0, normals_checked = 0, shared_samples = 0, seam_normals = 0;
   for (std::size_t step = 0; step <= 240; step += 5) {
     const double t = static_cast<double>(step) / 60.0;
     const bool at_frame = step % 2 == 0;
@@ -388,9 +410,10 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
       for (const PartPoint& q : pp) {
         const auto& pts = k2.by_key.at(q.coord)->value("point").floats();
         ASSERT_LT(3 * q.index + 2, pts.size());
-        Vec3 got(pts[3 * q.index], pts[3 * q.index + 1], pts[3 * q.index + 2]);
+        const Vec3 local(pts[3 * q.index], pts[3 * q.index + 1], pts[3 * q.index + 2]);
+        const Vec3 got = to_mesh.at(q.coord).transformPoint(local);
         played[q.rig_point] = got;
-        copies[q.rig_point].push_back(world.at(q.coord).transformPoint(got));
+        copies[q.rig_point].push_back(world.at(q.coord).transformPoint(local));
         if (at_frame) {
           const Vec3 want = posed.points[m][q.rig_point];
           worst = std::max({worst, std::fabs(static_cast<double>(got.x - want.x)), std::fabs(static_cast<double>(got.y - want.y)),
@@ -425,13 +448,25 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
         if (v.size() <= q.index) v.resize(q.index + 1);
         v[q.index] = q.rig_point;
       }
+      // The faces of a part without normals of its own: the browser makes its normals from
+      // them alone (the whole mesh, or the moving part of the shared form).
+      std::vector<bool> browsers(faces.size(), false);
+      for (const auto& [ck, to_rig] : rig_of) {
+        const Node* ifs = face_set.at(ck);
+        if (ifs->child("normal")) continue;
+        EXPECT_LE(rig_of.size(), 2u) << ck;
+        if (rig_of.size() == 2) ++shared_samples;
+        for (const auto& pf : splitFaces(ifs->value("coordIndex").ints())) {
+          std::vector<std::int32_t> rf;
+          for (std::int32_t i : pf) rf.push_back(static_cast<std::int32_t>(to_rig.at(static_cast<std::size_t>(i))));
+          ASSERT_TRUE(face_of.count(rf)) << ck << ": a face that the canonical mesh does not have";
+          browsers[face_of[rf]] = true;
+        }
+      }
       for (const auto& [ck, to_rig] : rig_of) {
         const Node* ifs = face_set.at(ck);
         const Node* normal = ifs->child("normal");
-        if (!normal) {  // a whole mesh: the browser makes its normals
-          EXPECT_EQ(rig_of.size(), 1u) << ck;
-          continue;
-        }
+        if (!normal) continue;
         const auto& nv = normal->value("vector").floats();
         const auto& ni = ifs->value("normalIndex").ints();
         const auto part_faces = splitFaces(ifs->value("coordIndex").ints());
@@ -445,7 +480,18 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
             ASSERT_LT(corner, ni.size());
             const auto k = static_cast<std::size_t>(ni[corner]);
             const Vec3 got = normalize(Vec3(nv[3 * k], nv[3 * k + 1], nv[3 * k + 2]));
-            const Vec3 want = creaseNormal(faces, faces_at, played, face_of[rf], static_cast<std::size_t>(rf[c]), crease);
+            // Where the corner's point is also a point of faces whose normals the browser makes,
+            // the written normal is theirs (so that the shading does not step there): the
+            // crease normal of those faces alone, which bends from the point's own normal by at
+            // most 5 degrees.
+            const auto rv = static_cast<std::size_t>(rf[c]);
+            const bool seam = std::any_of(faces_at[rv].begin(), faces_at[rv].end(), [&](std::size_t g) { return browsers[g]; });
+            const Vec3 own = creaseNormal(faces, faces_at, played, face_of[rf], rv, crease);
+            const Vec3 want = seam ? creaseNormal(faces, faces_at, played, face_of[rf], rv, crease, &browsers) : own;
+            if (seam) {
+              worst_bend = std::max(worst_bend, std::acos(std::clamp(static_cast<double>(dot(want, own)), -1.0, 1.0)));
+              ++seam_normals;
+            }
             worst_normal = std::max({worst_normal, std::fabs(static_cast<double>(got.x - want.x)),
                                      std::fabs(static_cast<double>(got.y - want.y)), std::fabs(static_cast<double>(got.z - want.z))});
             ++normals_checked;
@@ -466,8 +512,15 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
     EXPECT_GT(normals_checked, 10000u);
   }
   EXPECT_LE(worst_normal, 0.015);
-  std::printf("worst point error %.3g (tolerance %.3g), worst seam gap %.3g over %zu seam samples, worst normal %.3g\n",
-              worst, tol, worst_seam, seams, worst_normal);
+  if (form != "split") {
+    // The skin (at least) as a still part and a moving part with the browser's normals.
+    EXPECT_GT(shared_samples, 0u);
+    EXPECT_GT(seam_normals, 100u);
+  }
+  EXPECT_LE(worst_bend, 0.0873 + 1e-4);  // 5 degrees, in radians
+  std::printf("worst point error %.3g (tolerance %.3g), worst seam gap %.3g over %zu seam samples, worst normal %.3g, "
+              "seam normals bent by %.2f degrees at most over %zu\n",
+              worst, tol, worst_seam, seams, worst_normal, worst_bend * 57.29578, seam_normals);
 }
 
 // Rigid motion: the baked rotations, evaluated with the spec's rules, within the rotation tolerance.

@@ -1,5 +1,6 @@
 // Keyframe reduction: fewer keys, the same curve within a tolerance at every sampled frame.
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 
 #include "iface/bake/reduce.h"
@@ -265,7 +266,7 @@ Pace reducePaced(const std::vector<float>& values, std::size_t frames, std::size
 }
 
 std::vector<std::size_t> reduceOnPace(const std::vector<float>& values, std::size_t frames, std::size_t comps,
-                                      double tolerance, const Pace& pace) {
+                                      double tolerance, const Pace& pace, const std::vector<std::size_t>& required) {
   std::vector<std::size_t> keep;
   if (frames == 0) return keep;
   keep.push_back(0);
@@ -281,15 +282,24 @@ std::vector<std::size_t> reduceOnPace(const std::vector<float>& values, std::siz
     }
     return true;
   };
-  const std::vector<std::size_t>& pk = pace.keys;
+  // The candidates: the pace keys and the required frames. A segment ends at the next required
+  // one at the latest (stop[j]: the first required candidate after j, else the last candidate).
+  std::vector<std::size_t> pk;
+  if (pace.keys.size() < 2) return keep;
+  std::set_union(pace.keys.begin(), pace.keys.end(), required.begin(), required.end(), std::back_inserter(pk));
+  std::vector<std::size_t> stop(pk.size(), pk.size() - 1);
+  for (std::size_t j = pk.size() - 1, r = required.size(); j-- > 0;) {
+    while (r > 0 && required[r - 1] > pk[j + 1]) --r;
+    stop[j] = r > 0 && required[r - 1] == pk[j + 1] ? j + 1 : stop[j + 1];
+  }
   std::size_t j = 0;
   while (j + 1 < pk.size()) {
     if (fits(pk[j], pk[j + 1])) {
-      j = farthest(j, pk.size(), [&](std::size_t k) { return fits(pk[j], pk[k]); });
+      j = farthest(j, stop[j] + 1, [&](std::size_t k) { return fits(pk[j], pk[k]); });
       keep.push_back(pk[j]);
       continue;
     }
-    // Not even to the next pace key: the frames between, halved.
+    // Not even to the next candidate: the frames between, halved.
     halveInto(pk[j], pk[j + 1], fits, keep);
     j = j + 1;
   }

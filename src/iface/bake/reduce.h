@@ -41,9 +41,12 @@ Pace reducePaced(const std::vector<float>& values, std::size_t frames, std::size
 // Keys for another track of the same frames played at `pace`: linear interpolation by place
 // between kept frames within `tolerance` of every frame. Kept frames are pace keys where they
 // suffice (so that the keys of tracks on one pace coincide), else also frames between two pace
-// keys, chosen by halving as reduceBisect does.
+// keys, chosen by halving as reduceBisect does. The frames of `required` (increasing) are kept
+// too, and no segment reaches past one: for tracks reduced together that must share the keys of
+// others (a part's points, with the keys of the points on its seams).
 std::vector<std::size_t> reduceOnPace(const std::vector<float>& values, std::size_t frames, std::size_t components,
-                                      double tolerance, const Pace& pace);
+                                      double tolerance, const Pace& pace,
+                                      const std::vector<std::size_t>& required = {});
 
 // The same for unit quaternions (x, y, z, w per frame) under spherical interpolation. Unit of
 // tolerance: radians.

@@ -186,6 +186,37 @@ TEST(Reduce, PacedKeysAtTheTurnsOfAPath) {
   EXPECT_LE(worstPacedError(steady, 1, keep, p.place), tol + 1e-6);
 }
 
+// Required keys: the x track of PacedKeysAtTheTurnsOfAPath needs only the pace keys 0, 5, 10;
+// asked to keep frame 3 too (a seam point's own key, say), it keeps 0, 3, 5, 10 (no segment
+// reaches past 3), and asked to keep pace key 5 it stays 0, 5, 10. A straight track played at
+// its time (a pace whose places are the frames, keys 0 and 10) needs keys 0 and 10 only, and
+// with frames 2 and 7 required exactly 0, 2, 7, 10.
+TEST(Reduce, OnAPaceTheRequiredKeysAreKeptAndNotReachedPast) {
+  std::vector<float> x;
+  for (int f = 0; f <= 10; ++f) {
+    const float e = f <= 5 ? f / 5.0f : 1;
+    x.push_back(5 * e * e);
+  }
+  std::vector<float> v;
+  for (int f = 0; f <= 10; ++f) {
+    const float e = f <= 5 ? f / 5.0f : (f - 5) / 5.0f;
+    if (f <= 5) v.insert(v.end(), {5 * e * e, 0});
+    else v.insert(v.end(), {5, 5 * e * e});
+  }
+  const double tol = 1e-3;
+  const Pace p = reducePaced(v, 11, 2, tol);
+  ASSERT_EQ(p.keys, (std::vector<std::size_t>{0, 5, 10}));
+  EXPECT_EQ(reduceOnPace(x, 11, 1, tol, p, {3}), (std::vector<std::size_t>{0, 3, 5, 10}));
+  EXPECT_EQ(reduceOnPace(x, 11, 1, tol, p, {5}), (std::vector<std::size_t>{0, 5, 10}));
+  Pace timed;
+  timed.keys = {0, 10};
+  for (int f = 0; f <= 10; ++f) timed.place.push_back(f);
+  std::vector<float> line;
+  for (int f = 0; f <= 10; ++f) line.push_back(0.3f * static_cast<float>(f));
+  EXPECT_EQ(reduceOnPace(line, 11, 1, tol, timed), (std::vector<std::size_t>{0, 10}));
+  EXPECT_EQ(reduceOnPace(line, 11, 1, tol, timed, {2, 7}), (std::vector<std::size_t>{0, 2, 7, 10}));
+}
+
 // Random walks in 1 to 3 components: every frame within the tolerance at its place, places
 // increasing, the kept frames at their own places.
 TEST(Reduce, PacedKeysStayWithinToleranceOfRandomWalks) {

@@ -184,7 +184,7 @@ struct LiftBake {
   DiagnosticSink sink;
 };
 std::unique_ptr<LiftBake> bakeLift(const std::string& canonical, const std::string& lifted, const std::vector<float>& weights,
-                                   VrmlBakeOptions::MeshParts parts, bool pace = true) {
+                                   VrmlBakeOptions::MeshParts parts, bool pace = true, bool grid = true) {
   auto b = std::make_unique<LiftBake>();
   b->keep.push_back(test::parse(canonical, {}, "canonical.wrl"));
   b->keep.push_back(test::parse(lifted, {}, "lift.wrl"));
@@ -199,6 +199,7 @@ std::unique_ptr<LiftBake> bakeLift(const std::string& canonical, const std::stri
   VrmlBakeOptions o;
   o.parts = parts;
   o.pace = pace;
+  o.grid = grid;
   b->scene = bakeToVrml(*b->rig, tl, o, &b->report, b->sink);
   EXPECT_TRUE(b->scene) << b->sink.formatAll();
   return b;
@@ -327,6 +328,138 @@ TEST(VrmlBake, MovingMeshSplitIntoPartsByHand) {
   EXPECT_NEAR(nv[per_key + 3 * k7 + 2], 2 * r6, 0.0006);
 }
 
+// The strip again, at points of five decimals: x = 0.11111 + q, y = 0.22222 + row, z = 0.33333
+// (point 3: z3). Its diagonal is sqrt(3^2 + 1^2) = 3.1623, so the default tolerance is 0.00031623
+// scene units, a tenth of it 0.000031623, and the fewest decimals whose rounding (half a unit of
+// the last place) fits in that are 5: a grid step of 0.00001. The box's centre is (1.61111,
+// 0.72222, 0.33333) = (161111, 72222, 33333) steps.
+std::string fineStrip(const std::string& z3) {
+  return "#VRML V2.0 utf8\n"
+         "DEF Strip Shape { appearance Appearance { material Material { } } geometry IndexedFaceSet {\n"
+         "  coord DEF Mesh Coordinate { point [ 0.11111 0.22222 0.33333, 1.11111 0.22222 0.33333, 2.11111 0.22222 0.33333,\n"
+         "    3.11111 0.22222 " + z3 + ", 0.11111 1.22222 0.33333, 1.11111 1.22222 0.33333, 2.11111 1.22222 0.33333,\n"
+         "    3.11111 1.22222 0.33333 ] }\n"
+         "  coordIndex [ 0 1 5 4 -1 1 2 6 5 -1 2 3 7 6 -1 ] creaseAngle 3 } }\n";
+}
+
+// On its grid the strip's points are whole numbers of steps from the centre, under a Transform of
+// that translation and scale (clause 6.52: P' = T S P), so 3.11111 is written 311111 - 161111 =
+// 150000 and the lift of point 3 to z = 0.83333 is 83333 - 33333 = 50000 steps. Written so, the
+// file is shorter than with decimals; with grid off it has the decimals and no Transform.
+TEST(VrmlBake, PointsAreWrittenOnTheirGrid) {
+  auto b = bakeLift(fineStrip("0.33333"), fineStrip("0.83333"), {0, 1, 0.5f}, VrmlBakeOptions::MeshParts::kSmaller);
+  ASSERT_TRUE(b->scene);
+  const Node* grid = defIn(*b->scene, "IFACE_Mesh_grid");
+  ASSERT_TRUE(grid) << writeVrml(*b->scene);
+  EXPECT_EQ(grid->type->name, "Transform");
+  const std::vector<float> t = floats(grid, "translation"), sc = floats(grid, "scale");
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_FLOAT_EQ(t[0], 1.61111f);
+  EXPECT_FLOAT_EQ(t[1], 0.72222f);
+  EXPECT_FLOAT_EQ(t[2], 0.33333f);
+  EXPECT_EQ(sc, (std::vector<float>{1e-5f, 1e-5f, 1e-5f}));
+  // The strip's Shape is the Transform's one child.
+  const auto& children = grid->value("children").nodes();
+  ASSERT_EQ(children.size(), 1u);
+  EXPECT_EQ(children[0]->def_name, "Strip");
+  // The still points: x = -150000, -50000, 50000, 150000 steps; y = -50000, 50000; z = 0.
+  const std::vector<float> still = floats(children[0]->child("geometry")->child("coord"), "point");
+  EXPECT_EQ(still, (std::vector<float>{-150000, -50000, 0, -50000, -50000, 0, 50000, -50000, 0, 150000, -50000, 0,  //
+                                       -150000, 50000, 0, -50000, 50000, 0, 50000, 50000, 0, 150000, 50000, 0}));
+  // The lift, keyed whole (so small a mesh is smaller whole): point 3's z at the three frames
+  // (weights 0, 1, 0.5) is 0, 50000 and 25000 steps.
+  const Node* ci = defIn(*b->scene, "IFACE_Mesh_anim");
+  ASSERT_TRUE(ci);
+  const std::vector<float> kv = floats(ci, "keyValue");
+  ASSERT_EQ(kv.size(), 72u);
+  EXPECT_EQ(kv[11], 0);
+  EXPECT_EQ(kv[24 + 11], 50000);
+  EXPECT_EQ(kv[48 + 11], 25000);
+  for (float v : kv) EXPECT_EQ(v, std::nearbyint(v));
+  // Decimals instead: no Transform, the points in scene units, and a longer file.
+  auto d = bakeLift(fineStrip("0.33333"), fineStrip("0.83333"), {0, 1, 0.5f}, VrmlBakeOptions::MeshParts::kSmaller, true, false);
+  ASSERT_TRUE(d->scene);
+  EXPECT_FALSE(defIn(*d->scene, "IFACE_Mesh_grid"));
+  const std::vector<float> dkv = floats(defIn(*d->scene, "IFACE_Mesh_anim"), "keyValue");
+  ASSERT_EQ(dkv.size(), 72u);
+  EXPECT_FLOAT_EQ(dkv[9], 3.11111f);
+  EXPECT_FLOAT_EQ(dkv[24 + 11], 0.83333f);
+  EXPECT_FLOAT_EQ(dkv[48 + 11], 0.58333f);
+  EXPECT_LT(writeVrml(*b->scene).size(), writeVrml(*d->scene).size());
+  // A strip of round numbers is shorter as decimals ("1 0 0"): no grid (MovingMeshSplitIntoPartsByHand).
+  auto r = bakeLift(strip("0"), strip("1"), {0, 1, 0.5f}, VrmlBakeOptions::MeshParts::kSmaller);
+  ASSERT_TRUE(r->scene);
+  EXPECT_FALSE(defIn(*r->scene, "IFACE_Mesh_grid"));
+}
+
+// The strip, with its middle quad tilted: points 2 and 6 at z = 0.05 (and 3, 7 with them). The
+// lift moves point 3 up by 1; the middle quad touches the last, so it joins it in the moving part
+// and the first quad is the still part. Their seam is points 1 and 5, whose faces are the first
+// quad (Newell's vector (0, 0, 2)) and the middle one: by hand, edges 1-2, 2-6, 6-5, 5-1 give
+// x: sum (y_i - y_j)(z_i + z_j) = 0 + (0 - 1)(0.05 + 0.05) + 0 + 0 = -0.1, y: sum (z_i - z_j)(x_i
+// + x_j) = (0 - 0.05)(1 + 2) + 0 + (0.05 - 0)(2 + 1) + 0 = 0, z: sum (x_i - x_j)(y_i + y_j) = 0 +
+// 0 + (2 - 1)(1 + 1) + 0 = 2, so (-0.1, 0, 2): the unit (-0.04994, 0, 0.99875), 2.86 degrees
+// from +Z. Both quads' sum (-0.1, 0, 4) is 1.43 degrees from +Z, so the seam bends the shading by
+// 1.43 degrees (under the 5 degrees that would move the first quad into the moving part too).
+std::string bentStrip(const std::string& z3, const std::string& tilt = "0.05") {
+  return "#VRML V2.0 utf8\n"
+         "DEF Strip Shape { appearance Appearance { material Material { } } geometry IndexedFaceSet {\n"
+         "  coord DEF Mesh Coordinate { point [ 0 0 0, 1 0 0, 2 0 " + tilt + ", 3 0 " + z3 + ", 0 1 0, 1 1 0, 2 1 " + tilt +
+         ", 3 1 " + tilt + " ] }\n"
+         "  coordIndex [ 0 1 5 4 -1 1 2 6 5 -1 2 3 7 6 -1 ] creaseAngle 3 } }\n";
+}
+
+// The shared form: the still part (the first quad) with normals of its own, the moving part (the
+// other two) with the browser's: no Normal node, the mesh's creaseAngle, no NormalInterpolator.
+// The still part's corners at the seam points 1 and 5 have the moving quad's normal, written to
+// three places (-0.050, 0, 0.999), so the shading does not step there; its corners at 0 and 4
+// have their own quad's, (0, 0, 1).
+TEST(VrmlBake, SharedFormGivesTheMovingPartTheBrowsersNormals) {
+  auto b = bakeLift(bentStrip("0.05"), bentStrip("1.05"), {0, 1, 0.5f}, VrmlBakeOptions::MeshParts::kShared);
+  ASSERT_TRUE(b->scene);
+  const std::string text = writeVrml(*b->scene);
+  ASSERT_EQ(b->report.parts.size(), 2u) << text;
+  EXPECT_FALSE(b->report.parts[0].browser_normals);
+  EXPECT_TRUE(b->report.parts[1].browser_normals);
+  EXPECT_EQ(b->report.parts[1].points, 6u);
+  std::vector<const Node*> sets;
+  for (const Statement& st : b->scene->root.statements)
+    if (st.kind == Statement::Kind::kNode && st.node->type->name == "Shape") sets.push_back(st.node->child("geometry"));
+  ASSERT_EQ(sets.size(), 2u) << text;
+  // The still part: points 0 1 4 5, its one quad, a Normal per distinct corner normal.
+  EXPECT_EQ(sets[0]->child("coord")->value("point").floats(), (std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}));
+  const Node* n0 = sets[0]->child("normal");
+  ASSERT_TRUE(n0);
+  const std::vector<float>& nv = n0->value("vector").floats();
+  const std::vector<std::int32_t>& ni = sets[0]->value("normalIndex").ints();
+  ASSERT_EQ(ni.size(), 5u);  // corners 0 1 5 4, -1
+  auto normalAt = [&](std::size_t corner) {
+    const auto k = static_cast<std::size_t>(ni[corner]);
+    return std::vector<float>{nv[3 * k], nv[3 * k + 1], nv[3 * k + 2]};
+  };
+  EXPECT_EQ(normalAt(0), (std::vector<float>{0, 0, 1}));
+  EXPECT_EQ(normalAt(3), (std::vector<float>{0, 0, 1}));
+  EXPECT_EQ(normalAt(1), (std::vector<float>{-0.05f, 0, 0.999f}));
+  EXPECT_EQ(normalAt(2), (std::vector<float>{-0.05f, 0, 0.999f}));
+  // The moving part: points 1 2 3 5 6 7, no normals, the mesh's creaseAngle.
+  EXPECT_EQ(sets[1]->child("coord")->value("point").floats(),
+            (std::vector<float>{1, 0, 0, 2, 0, 0.05f, 3, 0, 0.05f, 1, 1, 0, 2, 1, 0.05f, 3, 1, 0.05f}));
+  EXPECT_FALSE(sets[1]->child("normal"));
+  EXPECT_EQ(sets[1]->value("creaseAngle").asFloat(), 3.0f);
+  EXPECT_EQ(text.find("NormalInterpolator"), std::string::npos);
+  const std::vector<std::string> routes = routesOf(*b->scene);
+  EXPECT_THAT(routes, ::testing::Contains("IFACE_Mesh_anim1.value_changed " + sets[1]->child("coord")->def_name + ".set_point"));
+  // Tilted ten times as much (z = 0.5: the middle quad's Newell vector (-1, 0, 2), 26.6 degrees
+  // from +Z; both quads' (-1, 0, 4), 14.0), the seam would bend the shading by 12.5 degrees: the
+  // first quad joins the moving part, which is then the whole strip, without normals of its own.
+  auto steep = bakeLift(bentStrip("0.5", "0.5"), bentStrip("1.5", "0.5"), {0, 1, 0.5f}, VrmlBakeOptions::MeshParts::kShared);
+  ASSERT_TRUE(steep->scene);
+  ASSERT_EQ(steep->report.parts.size(), 1u) << writeVrml(*steep->scene);
+  EXPECT_TRUE(steep->report.parts[0].browser_normals);
+  EXPECT_EQ(steep->report.parts[0].points, 8u);
+  EXPECT_EQ(writeVrml(*steep->scene).find("Normal"), std::string::npos);
+}
+
 // The strip of MovingMeshSplitIntoPartsByHand with texture coordinates of its own per corner
 // (texCoordIndex, as a FaceGen head's seams have): corner c of quad q at (q + 0.1 c, 0.5).
 std::string texturedStrip(const std::string& z3) {
@@ -411,15 +544,18 @@ std::pair<VrmlBakeReport, std::string> bakeStrip(int quads, int lifted, VrmlBake
 }
 
 // The default keeps a mesh whole when that writes less than its parts, and splits it when the
-// parts write less: checked against the sizes of both forms actually written. A strip whose every
+// parts write less: checked against the sizes of the forms actually written. A strip whose every
 // quad moves or borders a moving one is smaller whole (no Normal nodes, no seam points written
-// twice); a long strip with one moving corner is smaller split (the still quads written once).
+// twice); a long strip with one moving corner is smaller split, and smallest in the shared form
+// (the still quads written once, the moving ones without normals).
 TEST(VrmlBake, MeshesAreSplitOnlyWhereThePartsAreSmaller) {
   using MP = VrmlBakeOptions::MeshParts;
   {
     auto [chosen, text] = bakeStrip(3, 4, MP::kSmaller);
     auto [split_report, split_text] = bakeStrip(3, 4, MP::kSplit);
+    auto [shared_report, shared_text] = bakeStrip(3, 4, MP::kShared);
     auto [whole_report, whole_text] = bakeStrip(3, 4, MP::kWhole);
+    EXPECT_LE(text.size(), shared_text.size());
     ASSERT_EQ(chosen.parts.size(), 1u);
     EXPECT_TRUE(chosen.parts[0].whole);
     EXPECT_EQ(chosen.parts[0].points, 8u);
@@ -433,10 +569,18 @@ TEST(VrmlBake, MeshesAreSplitOnlyWhereThePartsAreSmaller) {
   {
     auto [chosen, text] = bakeStrip(60, 1, MP::kSmaller);
     auto [split_report, split_text] = bakeStrip(60, 1, MP::kSplit);
+    auto [shared_report, shared_text] = bakeStrip(60, 1, MP::kShared);
     auto [whole_report, whole_text] = bakeStrip(60, 1, MP::kWhole);
     EXPECT_GT(chosen.parts.size(), 1u);
-    EXPECT_EQ(text, split_text);
+    EXPECT_EQ(text, shared_text);
+    EXPECT_LT(text.size(), split_text.size());
     EXPECT_LT(text.size(), whole_text.size());
+    // The shared form: the still part and one moving part without a Normal node, so one Normal
+    // node in all (the split has one per part).
+    ASSERT_EQ(shared_report.parts.size(), 2u);
+    EXPECT_NE(shared_report.parts[0].browser_normals, shared_report.parts[1].browser_normals);
+    EXPECT_EQ(text.find("NormalInterpolator"), std::string::npos);
+    EXPECT_EQ(text.find("Normal {"), text.rfind("Normal {"));
     ASSERT_EQ(whole_report.parts.size(), 1u);
     EXPECT_EQ(whole_report.parts[0].points, 122u);
   }
