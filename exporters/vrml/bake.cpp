@@ -194,11 +194,20 @@ class VrmlBaker {
   void meshes() {
     for (const BakedMorph& morph : baked_.morphs) {
       if (morph.moved.empty()) continue;  // recoloured only (colors())
+      // The grid first: its step is the rounding, which the pace's tolerance leaves room for.
+      Node* ifs = nullptr;
+      Node* shape = nullptr;
+      Holder holder;
+      const bool placed = o_.parts != VrmlBakeOptions::MeshParts::kWhole &&
+                          meshShape(rig_.meshes()[morph.mesh], ifs, shape, holder);
+      fine_grid_ = o_.parts == VrmlBakeOptions::MeshParts::kSplit;
+      setGrid(rig_.meshes()[morph.mesh], morph, placed);
       setPace(morph);
-      grid_ = false;
       browser_normals_ = o_.parts == VrmlBakeOptions::MeshParts::kShared;
-      if (!splitMesh(morph)) wholeMesh(morph, pace_.keys);
+      if (!splitMesh(morph)) wholeMesh(morph, pace_.keys, placed ? &holder : nullptr, shape);
       browser_normals_ = false;
+      grid_ = false;
+      pos_scale_ = decimal_scale_;
     }
   }
 
@@ -345,7 +354,7 @@ class VrmlBaker {
     const double tol = baked_.positionTolerance();
     decimals_ = 0;
     while (decimals_ < 9 && 0.5 * std::pow(10.0, -decimals_) > kRoundingShare * tol) ++decimals_;
-    pos_scale_ = std::pow(10.0, decimals_);
+    pos_scale_ = decimal_scale_ = std::pow(10.0, decimals_);
   }
   double roundingError() const { return 0.5 / pos_scale_; }  // Unit: scene units.
   // Each point is rounded twice at most (its own keys, then its values at other keys of its part).
@@ -356,18 +365,25 @@ class VrmlBaker {
     return static_cast<float>(std::nearbyint(static_cast<double>(v) * s) / s);
   }
 
-  // ---- the grid: a split or whole-interpolated mesh's points written as whole numbers of its
-  // rounding step (1 / pos_scale_) from a centre on that grid, under a Transform of that scale and
-  // translation (clause 6.52: the Shape's points are in its coordinate system), so a number such as
-  // -.44564 is written -44564 less the centre's steps. The played points in scene units are the
-  // same numbers as the decimal form's (the centre is a whole number of steps), and every part of
-  // a mesh shares the one Transform, so the copies of a seam point are the same integers.
+  // ---- the grid: a split or whole-interpolated mesh's points written as whole numbers of a step
+  // from a centre on that grid, under a Transform of that scale and translation (clause 6.52: the
+  // Shape's points are in its coordinate system), so that a number has no point and no leading
+  // zero. The step is a rounding whose error, half a step, is kRoundingShare of the position
+  // tolerance (the decimal form's bound, which its powers of ten mostly undercut: 0.000005 of
+  // 0.000035 for the sample head), so a number is also a digit shorter than the decimals. Every
+  // part of a mesh shares the one Transform, so the copies of a seam point are the same integers.
   // Whole numbers of steps up to 2^24 are exact in a float; a mesh too large for that stays
-  // decimal.
+  // decimal, as does one whose numbers are shorter so ("1 0 0"). Set before the mesh's pace,
+  // whose tolerance leaves room for the rounding; `placed`: the mesh's Shape can be wrapped.
   static constexpr double kGridLimit = 16777216;  // 2^24. Unit: grid steps.
-  void setGrid(const RigMesh& mesh, const BakedMorph& morph) {
-    grid_ = o_.grid && !mesh.points.empty();
-    if (!grid_) return;
+  void setGrid(const RigMesh& mesh, const BakedMorph& morph, bool placed) {
+    grid_ = false;
+    pos_scale_ = decimal_scale_;
+    if (!o_.grid || !placed || mesh.points.empty()) return;
+    // The split by keys writes its moving seam points twice, each rounded twice, and the two
+    // copies differ by up to two roundings: there the finer step of the decimals (fine_grid_).
+    const double scale = fine_grid_ ? decimal_scale_ : 1 / (2 * kRoundingShare * baked_.positionTolerance());  // Unit: steps per scene unit.
+    if (!std::isfinite(scale)) return;
     Vec3 lo = mesh.points[0], hi = lo;
     for (const Vec3& p : mesh.points) {
       lo = Vec3(std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z));
@@ -375,19 +391,18 @@ class VrmlBaker {
     }
     const double l[3] = {lo.x, lo.y, lo.z}, h[3] = {hi.x, hi.y, hi.z};
     for (int c = 0; c < 3; ++c) {
-      grid_origin_[c] = std::nearbyint(0.5 * (l[c] + h[c]) * pos_scale_);
+      grid_origin_[c] = std::nearbyint(0.5 * (l[c] + h[c]) * scale);
       // The points' steps from the centre, with room for the motion (the rig's offsets are far
       // smaller than the mesh; the float limit is what matters).
-      grid_ = grid_ && std::isfinite(grid_origin_[c]) && (h[c] - l[c]) * pos_scale_ < kGridLimit / 2;
+      if (!std::isfinite(grid_origin_[c]) || (h[c] - l[c]) * scale >= kGridLimit / 2) return;
     }
-    // Only where it is shorter: points of few decimals ("1 0 0") are shorter as they are. Measured
-    // on the still points and the moving points at the pace keys, as they would be written.
-    if (!grid_) return;
+    // Only where it is shorter: measured on the still points and the moving points at 64 frames
+    // spread over the timeline, as each form would write them.
     double decimal = 0, on_grid = 0;
     auto count = [&](float v, int c) {
       std::string a, b;
-      appendFloatPacked(a, roundPos(v));
-      appendFloatPacked(b, gridded(roundPos(v), c));
+      appendFloatPacked(a, static_cast<float>(std::nearbyint(static_cast<double>(v) * decimal_scale_) / decimal_scale_));
+      appendFloatPacked(b, static_cast<float>(std::nearbyint(static_cast<double>(v) * scale) - grid_origin_[c]));
       decimal += static_cast<double>(a.size());
       on_grid += static_cast<double>(b.size());
     };
@@ -396,10 +411,12 @@ class VrmlBaker {
       count(p.y, 1);
       count(p.z, 2);
     }
-    for (std::size_t f : pace_.keys)
-      for (std::size_t i = 0; i < morph.points.comps; ++i)
-        count(morph.points.values[f * morph.points.comps + i], static_cast<int>(i % 3));
-    grid_ = on_grid < decimal;
+    const std::size_t comps = morph.points.comps, stride = std::max<std::size_t>(1, frames_ / 64);
+    for (std::size_t f = 0; f < frames_; f += stride)
+      for (std::size_t i = 0; i < comps; ++i) count(morph.points.values[f * comps + i], static_cast<int>(i % 3));
+    if (on_grid >= decimal) return;
+    grid_ = true;
+    pos_scale_ = scale;
   }
   // A position rounded by roundPos, as written: its grid steps from the centre (on the grid),
   // else itself. `c` is the coordinate (0 x, 1 y, 2 z).
@@ -592,16 +609,11 @@ class VrmlBaker {
     }
   }
 
-  // Splits a moving mesh into parts (docs/vrml-bake.md, "Moving parts"), or interpolates it whole
-  // where that is smaller. False when its face set is not one this split handles (then the whole
-  // mesh is interpolated by the caller).
-  bool splitMesh(const BakedMorph& morph) {
-    if (o_.parts == VrmlBakeOptions::MeshParts::kWhole) return false;
-    const RigMesh& mesh = rig_.meshes()[morph.mesh];
-    Node* coord = keys_.by_key.at(mesh.key);
-    // The one IndexedFaceSet on this Coordinate, in the one Shape, held in one children list.
-    Node* ifs = nullptr;
-    Node* shape = nullptr;
+  // The one IndexedFaceSet on the mesh's Coordinate, in the one Shape, held in one children list
+  // (or among the root statements): what the split and the grid rewrite. False when not so.
+  bool meshShape(const RigMesh& mesh, Node*& ifs, Node*& shape, Holder& holder) {
+    const Node* coord = keys_.by_key.at(mesh.key);
+    ifs = shape = nullptr;
     for (const auto& kv : keys_.ordered) {
       Node* n = kv.second;
       if (n->type->builtin && n->type->name == "IndexedFaceSet" && n->child("coord") == coord) {
@@ -613,8 +625,21 @@ class VrmlBaker {
     for (const auto& kv : keys_.ordered)
       if (kv.second->type->builtin && kv.second->type->name == "Shape" && kv.second->child("geometry") == ifs) shape = kv.second;
     if (!shape) return false;
-    Holder holder = holderOf(shape);
-    if (!holder.found) return false;
+    holder = holderOf(shape);
+    return holder.found;
+  }
+
+  // Splits a moving mesh into parts (docs/vrml-bake.md, "Moving parts"), or interpolates it whole
+  // where that is smaller. False when its face set is not one this split handles (then the whole
+  // mesh is interpolated by the caller).
+  bool splitMesh(const BakedMorph& morph) {
+    if (o_.parts == VrmlBakeOptions::MeshParts::kWhole) return false;
+    const RigMesh& mesh = rig_.meshes()[morph.mesh];
+    Node* coord = keys_.by_key.at(mesh.key);
+    Node* ifs = nullptr;
+    Node* shape = nullptr;
+    Holder holder;
+    if (!meshShape(mesh, ifs, shape, holder)) return false;
     // What the split carries over: per-vertex colours indexed by coordIndex, texture coordinates
     // indexed by coordIndex or by a texCoordIndex of their own (clause 6.23: the same faces, one
     // index per corner; a FaceGen head's seams); the normals are made here. Other indexings keep
@@ -668,7 +693,6 @@ class VrmlBaker {
       }
     }
     if (cornerNormals(*ifs, mesh.points).empty()) return false;
-    setGrid(mesh, morph);
 
     // 1. Each moving point's own keys (within the reduction tolerance) and its values there,
     // rounded: the piecewise-linear curve L_v the point follows in every part that holds it.
@@ -912,7 +936,7 @@ class VrmlBaker {
     // sample head are such meshes, the skin is not (docs/vrml-bake.md, Sizes). Both forms are
     // measured in characters: the still values, indices and keys as they would be printed, and
     // each key's values as long as the still ones they move from.
-    if (o_.parts == VrmlBakeOptions::MeshParts::kSmaller) {
+    if (o_.parts == VrmlBakeOptions::MeshParts::kSmaller && !keys_form_ && !browser_normals_) {
       auto chars = [](float v) {  // printed packed, with its separator. Unit: characters.
         std::string s;
         appendFloatPacked(s, v);
@@ -957,7 +981,7 @@ class VrmlBaker {
       // still, so its normals there never change; no moving seam, so no normal needs keys. The
       // moving points are keyed together (3b), the still part's normals written once.
       double shared = 0;
-      if (!browser_normals_) {
+      {
         std::vector<bool> in_moving(n, false), in_still(n, false);
         double ic = 0, nc = 0;
         for (std::size_t fi = 0; fi < faces.size(); ++fi)
@@ -990,14 +1014,24 @@ class VrmlBaker {
         shared = 2 * kPartChars + kInterpolatorChars + mc * static_cast<double>(1 + moving_keys.size()) +
                  key_chars(moving_keys) + sc + nc + ic;
       }
-      if (whole <= split && (shared == 0 || whole <= shared)) {
+      if (whole <= split && whole <= shared) {
         wholeMesh(morph, kept, &holder, shape);
         return true;
       }
-      if (shared > 0 && shared < split) {
+      if (shared < split) {
         browser_normals_ = true;
         const bool done = splitMesh(morph);
         browser_normals_ = false;
+        return done;
+      }
+      // The split by keys: its seams between moving parts are written twice, each copy rounded
+      // twice, so it gets the finer grid (setGrid), and the pace and keys made for it.
+      if (grid_ && !fine_grid_) {
+        fine_grid_ = keys_form_ = true;
+        setGrid(mesh, morph, true);
+        setPace(morph);
+        const bool done = splitMesh(morph);
+        fine_grid_ = keys_form_ = false;
         return done;
       }
     }
@@ -1500,9 +1534,12 @@ class VrmlBaker {
   Node* pace_node_ = nullptr;
   bool grid_ = false;              // the mesh being written is on its grid (setGrid)
   bool browser_normals_ = false;   // splitMesh is writing the two-part form (the browser's normals)
+  bool keys_form_ = false;         // splitMesh is writing the split by keys, chosen already
+  bool fine_grid_ = false;         // the grid's step is the decimals' (setGrid)
   double grid_origin_[3] = {0, 0, 0};  // its centre. Unit: grid steps (1 / pos_scale_ scene units).
   int decimals_ = 9;       // of the written points. Unit: decimal places.
-  double pos_scale_ = 1e9;  // 10^decimals_
+  double pos_scale_ = 1e9;  // the mesh being written's rounding: 10^decimals_, or its grid's. Unit: per scene unit.
+  double decimal_scale_ = 1e9;  // 10^decimals_. Unit: per scene unit.
 };
 
 }  // namespace

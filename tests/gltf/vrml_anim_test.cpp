@@ -321,7 +321,7 @@ TEST_P(BakeWrlParts, PartsPlayTheRigWithinToleranceWithoutCracks) {
         Vec3 p = m2.transformPoint(Vec3(f[3 * i], f[3 * i + 1], f[3 * i + 2]));
         PartPoint q{ck, i, 0, {}};
         for (std::size_t k = 0; k < mesh.points.size(); ++k)
-          if (length(mesh.points[k] - p) <= 2e-5) q.candidates.push_back(k);
+          if (length(mesh.points[k] - p) <= 0.2 * tol) q.candidates.push_back(k);  // rounded by a tenth of tol per coordinate
         ASSERT_FALSE(q.candidates.empty()) << ck << " point " << i << ": no rig point at its position";
         q.rig_point = q.candidates[0];
         for (std::size_t k : q.candidates) covered[k] = true;

@@ -329,10 +329,10 @@ TEST(VrmlBake, MovingMeshSplitIntoPartsByHand) {
 }
 
 // The strip again, at points of five decimals: x = 0.11111 + q, y = 0.22222 + row, z = 0.33333
-// (point 3: z3). Its diagonal is sqrt(3^2 + 1^2) = 3.1623, so the default tolerance is 0.00031623
-// scene units, a tenth of it 0.000031623, and the fewest decimals whose rounding (half a unit of
-// the last place) fits in that are 5: a grid step of 0.00001. The box's centre is (1.61111,
-// 0.72222, 0.33333) = (161111, 72222, 33333) steps.
+// (point 3: z3). Its diagonal is sqrt(3^2 + 1^2) = 3.16228, so the default tolerance is 0.000316228
+// scene units, and the grid's step, whose rounding (half a step) is a tenth of that, is
+// 0.0000632456. The box's centre (1.61111, 0.72222, 0.33333) is (25473.98, 11419.33, 5270.43)
+// steps: (25474, 11419, 5270) on the grid.
 std::string fineStrip(const std::string& z3) {
   return "#VRML V2.0 utf8\n"
          "DEF Strip Shape { appearance Appearance { material Material { } } geometry IndexedFaceSet {\n"
@@ -343,9 +343,10 @@ std::string fineStrip(const std::string& z3) {
 }
 
 // On its grid the strip's points are whole numbers of steps from the centre, under a Transform of
-// that translation and scale (clause 6.52: P' = T S P), so 3.11111 is written 311111 - 161111 =
-// 150000 and the lift of point 3 to z = 0.83333 is 83333 - 33333 = 50000 steps. Written so, the
-// file is shorter than with decimals; with grid off it has the decimals and no Transform.
+// that translation and scale (clause 6.52: P' = T S P): x = 3.11111 is 49190.7 steps, written
+// 49191 - 25474 = 23717; y = 0.22222 is 3513.6 steps, 3514 - 11419 = -7905; the lift of point 3 to
+// z = 0.83333 (13176.2 steps) is 13176 - 5270 = 7906, half of it (0.58333, 9223.3) 3953. Written
+// so, the file is shorter than with decimals; with grid off it has the decimals and no Transform.
 TEST(VrmlBake, PointsAreWrittenOnTheirGrid) {
   auto b = bakeLift(fineStrip("0.33333"), fineStrip("0.83333"), {0, 1, 0.5f}, VrmlBakeOptions::MeshParts::kSmaller);
   ASSERT_TRUE(b->scene);
@@ -354,27 +355,29 @@ TEST(VrmlBake, PointsAreWrittenOnTheirGrid) {
   EXPECT_EQ(grid->type->name, "Transform");
   const std::vector<float> t = floats(grid, "translation"), sc = floats(grid, "scale");
   ASSERT_EQ(t.size(), 3u);
-  EXPECT_FLOAT_EQ(t[0], 1.61111f);
-  EXPECT_FLOAT_EQ(t[1], 0.72222f);
-  EXPECT_FLOAT_EQ(t[2], 0.33333f);
-  EXPECT_EQ(sc, (std::vector<float>{1e-5f, 1e-5f, 1e-5f}));
+  const double step = 0.2e-4 * std::sqrt(10.0);
+  EXPECT_NEAR(t[0], 25474 * step, 1e-6);
+  EXPECT_NEAR(t[1], 11419 * step, 1e-6);
+  EXPECT_NEAR(t[2], 5270 * step, 1e-6);
+  ASSERT_EQ(sc.size(), 3u);
+  for (float x : sc) EXPECT_NEAR(x, step, 1e-11);
   // The strip's Shape is the Transform's one child.
   const auto& children = grid->value("children").nodes();
   ASSERT_EQ(children.size(), 1u);
   EXPECT_EQ(children[0]->def_name, "Strip");
-  // The still points: x = -150000, -50000, 50000, 150000 steps; y = -50000, 50000; z = 0.
+  // The still points: x = -23717, -7906, 7906, 23717 steps; y = -7905, 7906; z = 0.
   const std::vector<float> still = floats(children[0]->child("geometry")->child("coord"), "point");
-  EXPECT_EQ(still, (std::vector<float>{-150000, -50000, 0, -50000, -50000, 0, 50000, -50000, 0, 150000, -50000, 0,  //
-                                       -150000, 50000, 0, -50000, 50000, 0, 50000, 50000, 0, 150000, 50000, 0}));
+  EXPECT_EQ(still, (std::vector<float>{-23717, -7905, 0, -7906, -7905, 0, 7906, -7905, 0, 23717, -7905, 0,  //
+                                       -23717, 7906, 0, -7906, 7906, 0, 7906, 7906, 0, 23717, 7906, 0}));
   // The lift, keyed whole (so small a mesh is smaller whole): point 3's z at the three frames
-  // (weights 0, 1, 0.5) is 0, 50000 and 25000 steps.
+  // (weights 0, 1, 0.5) is 0, 7906 and 3953 steps.
   const Node* ci = defIn(*b->scene, "IFACE_Mesh_anim");
   ASSERT_TRUE(ci);
   const std::vector<float> kv = floats(ci, "keyValue");
   ASSERT_EQ(kv.size(), 72u);
   EXPECT_EQ(kv[11], 0);
-  EXPECT_EQ(kv[24 + 11], 50000);
-  EXPECT_EQ(kv[48 + 11], 25000);
+  EXPECT_EQ(kv[24 + 11], 7906);
+  EXPECT_EQ(kv[48 + 11], 3953);
   for (float v : kv) EXPECT_EQ(v, std::nearbyint(v));
   // Decimals instead: no Transform, the points in scene units, and a longer file.
   auto d = bakeLift(fineStrip("0.33333"), fineStrip("0.83333"), {0, 1, 0.5f}, VrmlBakeOptions::MeshParts::kSmaller, true, false);
