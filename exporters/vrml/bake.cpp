@@ -695,17 +695,28 @@ class VrmlBaker {
     if (cornerNormals(*ifs, mesh.points).empty()) return false;
 
     // 1. Each moving point's own keys (within the reduction tolerance) and its values there,
-    // rounded: the piecewise-linear curve L_v the point follows in every part that holds it.
+    // rounded: the piecewise-linear curve L_v the point follows in every part that holds it. A
+    // point the rig moves but this animation never takes further from its rest than the
+    // reduction tolerance (an expression not played, the faint edge of one that is) is written
+    // still: at its rest, rounded, it is within the tolerance at every frame, and the faces round
+    // it need not move.
     const std::size_t nm = morph.moved.size();
     std::vector<int> slot(n, -1);
-    for (std::size_t k = 0; k < nm; ++k) slot[morph.moved[k]] = static_cast<int>(k);
     std::vector<std::vector<std::size_t>> own(nm);
     std::vector<std::vector<float>> own_values(nm);
     {
       std::vector<float> one(frames_ * 3);
       for (std::size_t k = 0; k < nm; ++k) {
+        const Vec3& rest = mesh.points[morph.moved[k]];
+        double far = 0;  // Unit: scene units, the largest coordinate difference.
         for (std::size_t f = 0; f < frames_; ++f)
-          for (int c = 0; c < 3; ++c) one[3 * f + c] = morph.points.values[f * 3 * nm + 3 * k + c];
+          for (int c = 0; c < 3; ++c) {
+            one[3 * f + c] = morph.points.values[f * 3 * nm + 3 * k + c];
+            const float r = c == 0 ? rest.x : c == 1 ? rest.y : rest.z;
+            far = std::max(far, std::fabs(static_cast<double>(one[3 * f + c]) - static_cast<double>(r)));
+          }
+        if (far <= reductionTolerance()) continue;
+        slot[morph.moved[k]] = static_cast<int>(k);
         own[k] = ownKeys(one, reductionTolerance());
         for (std::size_t f : own[k])
           for (int c = 0; c < 3; ++c) own_values[k].push_back(roundPos(one[3 * f + c]));
@@ -736,7 +747,7 @@ class VrmlBaker {
     for (std::size_t e = 0; e < ne; ++e)
       for (const MeshDelta& md : rig_.expressions()[e].meshes)
         if (md.mesh == morph.mesh)
-          for (std::uint32_t i : md.indices) moves[i][e] = true;
+          for (std::uint32_t i : md.indices) moves[i][e] = slot[i] >= 0;  // moved in this animation
     std::vector<std::vector<bool>> ring = moves;
     for (const auto& f : faces) {
       std::vector<bool> u(ne, false);

@@ -463,6 +463,23 @@ TEST(VrmlBake, SharedFormGivesTheMovingPartTheBrowsersNormals) {
   EXPECT_EQ(writeVrml(*steep->scene).find("Normal"), std::string::npos);
 }
 
+// A point the rig moves but the animation never takes further than the tolerance allows (the
+// strip's tolerance is 1e-4 x sqrt(11) = 0.000332 scene units; the lift at weight 0.0002 moves
+// point 3 by 0.0002) is written still: no interpolator, every face in the still part. At weight
+// 0.01 (0.01 scene units) it moves: the last quad's part gets the CoordinateInterpolator.
+TEST(VrmlBake, APointTheAnimationBarelyMovesIsWrittenStill) {
+  auto b = bakeLift(strip("0"), strip("1"), {0, 0.0002f, 0}, VrmlBakeOptions::MeshParts::kSplit);
+  ASSERT_TRUE(b->scene);
+  const std::string text = writeVrml(*b->scene);
+  EXPECT_EQ(text.find("CoordinateInterpolator"), std::string::npos) << text;
+  ASSERT_EQ(b->report.parts.size(), 1u);
+  EXPECT_EQ(b->report.parts[0].keys, 0u);
+  EXPECT_EQ(b->report.parts[0].points, 8u);
+  auto m = bakeLift(strip("0"), strip("1"), {0, 0.01f, 0}, VrmlBakeOptions::MeshParts::kSplit);
+  ASSERT_TRUE(m->scene);
+  EXPECT_NE(writeVrml(*m->scene).find("CoordinateInterpolator"), std::string::npos);
+}
+
 // The strip of MovingMeshSplitIntoPartsByHand with texture coordinates of its own per corner
 // (texCoordIndex, as a FaceGen head's seams have): corner c of quad q at (q + 0.1 c, 0.5).
 std::string texturedStrip(const std::string& z3) {
