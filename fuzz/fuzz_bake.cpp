@@ -1,7 +1,8 @@
 // libFuzzer target over the bakes of a rig file (docs/vrml-bake.md, docs/gltf.md): when the bytes
 // load as a rig, a short timeline that moves every expression (weights above 1 and below 0
-// included, paper 3) is baked into the plain VRML97 form (moving meshes split where smaller and
-// everywhere the split allows), the compact form and, with glTF support, a .glb; each result is
+// included, paper 3) is baked into the plain VRML97 form (moving meshes split where smaller,
+// everywhere the split by keys allows, and in the shared form), the compact form and, with glTF
+// support, a .glb; each result is
 // written out. A rig from an untrusted source must give a file or a diagnostic, never a crash.
 #include <cstddef>
 #include <cstdint>
@@ -41,11 +42,12 @@ void bakeRig(std::string_view bytes) {
     for (std::size_t e = 0; e < tl.names.size(); ++e) tl.weights.push_back(kPattern[(f + e) % 5]);
   WriteOptions wo;
   wo.pack_numbers = true;
-  for (int form = 0; form < 3; ++form) {
+  for (int form = 0; form < 4; ++form) {
     VrmlBakeOptions o;
     o.loop = form == 1;
     o.compact = form == 2;
     if (form == 1) o.parts = VrmlBakeOptions::MeshParts::kSplit;
+    if (form == 3) o.parts = VrmlBakeOptions::MeshParts::kShared;
     DiagnosticSink bs;
     VrmlBakeReport report;
     auto scene = bakeToVrml(*rig, tl, o, &report, bs);
