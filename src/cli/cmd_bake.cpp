@@ -60,7 +60,7 @@ int runBake(int argc, char** argv) {
             "weight timeline a LINEAR `weights` channel with keyframes reduced within the tolerance, and\n"
             "rigid changes node rotation/translation/scale channels (docs/gltf.md).\n"
             ".wrl: the canonical face with a TimeSensor, a CoordinateInterpolator per moving mesh, or per\n"
-            "moving part of it with its normals where that is smaller (--parts), Orientation/Position\n"
+            "moving part of it (with its own normals, or the browser's) where that is smaller (--parts), Orientation/Position\n"
             "interpolators for moving transforms and the ROUTEs between them: a file any VRML97 browser\n"
             "plays (docs/vrml-bake.md);\n"
             ".wrl.gz: the same, gzip-compressed (VRML97 browsers read gzip).\n"
