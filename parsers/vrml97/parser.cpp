@@ -694,7 +694,9 @@ class Parser {
         // Everything inside is skipped too: DEF names made there stay usable (one error per
         // mistake), but a ROUTE to them is dropped in lenient reads.
         ++skipping_;
+        const std::size_t made_mark = made_.size();
         skipUnknownNodeBody(ctx, depth, type_name);
+        dropProtosOfNodesSince(ctx, made_mark, "node '" + std::string(type_name) + "'");
         --skipping_;
       }
       return nullptr;
@@ -803,6 +805,15 @@ class Parser {
     dropped(DroppedItem::Kind::kStatement, "PROTO " + proto.name, "", proto.loc);
     auto it = ctx.protos.find(proto.name);
     if (it != ctx.protos.end() && it->second == &proto) ctx.protos.erase(it);
+  }
+
+  // The PROTOs declared inside the nodes made since `mark` (in a value or a node a lenient read
+  // skips; each already attached to the node it was written in) go with those nodes, and so do
+  // their names (fuzz_vrml: a PROTO written in a node body inside a skipped field).
+  void dropProtosOfNodesSince(ScopeCtx& ctx, std::size_t mark, const std::string& skipped) {
+    for (std::size_t i = mark; i < made_.size(); ++i)
+      for (const auto& entry : made_[i]->inner)
+        if (entry.second.kind == Statement::Kind::kProto && entry.second.proto) dropSkippedProto(ctx, *entry.second.proto, skipped);
   }
 
   // The body of a node of unknown type: its fields are unknown too, but the nodes in their values
@@ -964,6 +975,7 @@ class Parser {
         }
       }
       if (deferred_.size() > deferred_mark) deferred_.resize(deferred_mark);
+      dropProtosOfNodesSince(ctx, made_mark, "field '" + d.name + "'");
     }
     // The value was cut short by a word. If that word is not a field of this node, it was meant
     // as part of the value (a typo): skip it, so one mistake gives one error.

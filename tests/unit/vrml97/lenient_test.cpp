@@ -225,6 +225,35 @@ TEST(Lenient, AProtoInAListIsKeptBeforeTheField) {
   expectWritesBack(r, 2);
 }
 
+// The same for a PROTO written in the body of a node inside the skipped field (found by fuzz_vrml:
+// the PROTO was already the Sphere's own statement when the field was skipped). Line 1 is the
+// header.
+TEST(Lenient, AProtoInANodeOfASkippedFieldTakesItsNameAlong) {
+  auto p = lenient("Group { children [\n"
+                   "  Shape { geometry Sphere { PROTO P [ ] { Group { } } } }\n"
+                   "}\n"
+                   "P { }\n");
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  std::string all = p.all();
+  EXPECT_THAT(all, HasSubstr("3:29: warning: PROTO P was written inside the skipped field 'children'; it is dropped"));
+  EXPECT_THAT(all, HasSubstr("5:1: warning: unknown node type 'P': skipped with its body"));
+  auto again = test::parse(writeVrml(*p.scene));
+  EXPECT_FALSE(again.sink.hasErrors()) << again.all() << writeVrml(*p.scene);
+  EXPECT_EQ(again.scene->nodeCount(), 1u);  // the Group
+}
+
+// A PROTO written in the body of a known node inside a node of unknown type goes with it too.
+TEST(Lenient, AProtoInANodeOfAnUnknownNodeTakesItsNameAlong) {
+  auto p = lenient("KbdSensor { geometry Sphere { PROTO P [ ] { Group { } } } }\n"
+                   "P { }\n");
+  EXPECT_FALSE(p.sink.hasErrors()) << p.all();
+  std::string all = p.all();
+  EXPECT_THAT(all, HasSubstr("was written inside the skipped node 'KbdSensor'; it is dropped"));
+  EXPECT_THAT(all, HasSubstr("3:1: warning: unknown node type 'P': skipped with its body"));
+  auto again = test::parse(writeVrml(*p.scene));
+  EXPECT_FALSE(again.sink.hasErrors()) << again.all() << writeVrml(*p.scene);
+}
+
 // Bad input: clear errors, no crash, no hang.
 TEST(Lenient, SkippedNodeThatNeverCloses) {
   auto p = lenient("Group { children [\n  KbdSensor { keys [ \"a\" \n");
