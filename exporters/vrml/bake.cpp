@@ -9,6 +9,7 @@
 #include "iface/bake/reduce.h"
 #include "iface/base/text.h"
 #include "iface/geom/mesh.h"
+#include "iface/geom/topology.h"
 #include "iface/rig/keys.h"
 #include "iface/rig/normals.h"
 
@@ -204,7 +205,7 @@ class VrmlBaker {
       setGrid(rig_.meshes()[morph.mesh], morph, placed);
       setPace(morph);
       browser_normals_ = o_.parts == VrmlBakeOptions::MeshParts::kShared;
-      if (!splitMesh(morph)) wholeMesh(morph, pace_.keys, placed ? &holder : nullptr, shape);
+      if (!placed || !splitMesh(morph, ifs, shape, holder)) wholeMesh(morph, pace_.keys, placed ? &holder : nullptr, shape);
       browser_normals_ = false;
       grid_ = false;
       pos_scale_ = decimal_scale_;
@@ -566,16 +567,7 @@ class VrmlBaker {
     const float crease = ifs.value("creaseAngle").asFloat();
     const float flip = ifs.value("ccw").asBool() ? 1.0f : -1.0f;
     std::vector<Vec3> face_normal(faces.size());  // Newell's vectors (area-weighted)
-    for (std::size_t g = 0; g < faces.size(); ++g) {
-      Vec3 nv;
-      const auto& fc = faces[g];
-      for (std::size_t i = 0; i < fc.size(); ++i) {
-        const Vec3& a = pts[static_cast<std::size_t>(fc[i])];
-        const Vec3& b = pts[static_cast<std::size_t>(fc[(i + 1) % fc.size()])];
-        nv = nv + Vec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
-      }
-      face_normal[g] = nv * flip;
-    }
+    for (std::size_t g = 0; g < faces.size(); ++g) face_normal[g] = newellVector(pts, faces[g]) * flip;
     std::vector<std::vector<std::size_t>> faces_at(pts.size());
     for (std::size_t g = 0; g < faces.size(); ++g)
       for (std::int32_t v : faces[g]) faces_at[static_cast<std::size_t>(v)].push_back(g);
@@ -630,16 +622,12 @@ class VrmlBaker {
   }
 
   // Splits a moving mesh into parts (docs/vrml-bake.md, "Moving parts"), or interpolates it whole
-  // where that is smaller. False when its face set is not one this split handles (then the whole
+  // where that is smaller. `ifs`, `shape`, `holder`: its face set, Shape and the Shape's place, as
+  // meshShape found them. False when its face set is not one this split handles (then the whole
   // mesh is interpolated by the caller).
-  bool splitMesh(const BakedMorph& morph) {
-    if (o_.parts == VrmlBakeOptions::MeshParts::kWhole) return false;
+  bool splitMesh(const BakedMorph& morph, Node* ifs, Node* shape, Holder holder) {
     const RigMesh& mesh = rig_.meshes()[morph.mesh];
     Node* coord = keys_.by_key.at(mesh.key);
-    Node* ifs = nullptr;
-    Node* shape = nullptr;
-    Holder holder;
-    if (!meshShape(mesh, ifs, shape, holder)) return false;
     // What the split carries over: per-vertex colours indexed by coordIndex, texture coordinates
     // indexed by coordIndex or by a texCoordIndex of their own (clause 6.23: the same faces, one
     // index per corner; a FaceGen head's seams); the normals are made here. Other indexings keep
@@ -947,7 +935,9 @@ class VrmlBaker {
     // sample head are such meshes, the skin is not (docs/vrml-bake.md, Sizes). Both forms are
     // measured in characters: the still values, indices and keys as they would be printed, and
     // each key's values as long as the still ones they move from.
-    if (o_.parts == VrmlBakeOptions::MeshParts::kSmaller && !keys_form_ && !browser_normals_) {
+    // Measured once: not again in the form chosen here (browser_normals_, or fine_grid_, which
+    // --parts smaller sets only for the split by keys it chose).
+    if (o_.parts == VrmlBakeOptions::MeshParts::kSmaller && !fine_grid_ && !browser_normals_) {
       auto chars = [](float v) {  // printed packed, with its separator. Unit: characters.
         std::string s;
         appendFloatPacked(s, v);
@@ -991,8 +981,7 @@ class VrmlBaker {
       // that does in one part, whose seam with the still part is of points whose faces all stay
       // still, so its normals there never change; no moving seam, so no normal needs keys. The
       // moving points are keyed together (3b), the still part's normals written once.
-      double shared = 0;
-      {
+      const double shared = [&] {
         std::vector<bool> in_moving(n, false), in_still(n, false);
         double ic = 0, nc = 0;
         for (std::size_t fi = 0; fi < faces.size(); ++fi)
@@ -1022,27 +1011,27 @@ class VrmlBaker {
           if (in_moving[v]) mc += point_chars(v);
           if (in_still[v]) sc += point_chars(v);
         }
-        shared = 2 * kPartChars + kInterpolatorChars + mc * static_cast<double>(1 + moving_keys.size()) +
-                 key_chars(moving_keys) + sc + nc + ic;
-      }
+        return 2 * kPartChars + kInterpolatorChars + mc * static_cast<double>(1 + moving_keys.size()) +
+               key_chars(moving_keys) + sc + nc + ic;
+      }();
       if (whole <= split && whole <= shared) {
         wholeMesh(morph, kept, &holder, shape);
         return true;
       }
       if (shared < split) {
         browser_normals_ = true;
-        const bool done = splitMesh(morph);
+        const bool done = splitMesh(morph, ifs, shape, holder);
         browser_normals_ = false;
         return done;
       }
       // The split by keys: its seams between moving parts are written twice, each copy rounded
       // twice, so it gets the finer grid (setGrid), and the pace and keys made for it.
       if (grid_ && !fine_grid_) {
-        fine_grid_ = keys_form_ = true;
+        fine_grid_ = true;
         setGrid(mesh, morph, true);
         setPace(morph);
-        const bool done = splitMesh(morph);
-        fine_grid_ = keys_form_ = false;
+        const bool done = splitMesh(morph, ifs, shape, holder);
+        fine_grid_ = false;
         return done;
       }
     }
@@ -1545,7 +1534,6 @@ class VrmlBaker {
   Node* pace_node_ = nullptr;
   bool grid_ = false;              // the mesh being written is on its grid (setGrid)
   bool browser_normals_ = false;   // splitMesh is writing the two-part form (the browser's normals)
-  bool keys_form_ = false;         // splitMesh is writing the split by keys, chosen already
   bool fine_grid_ = false;         // the grid's step is the decimals' (setGrid)
   double grid_origin_[3] = {0, 0, 0};  // its centre. Unit: grid steps (1 / pos_scale_ scene units).
   int decimals_ = 9;       // of the written points. Unit: decimal places.

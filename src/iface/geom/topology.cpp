@@ -36,6 +36,10 @@ Vec3 newell(const Points& pts, const std::int32_t* face, std::size_t n) {
 
 }  // namespace
 
+Vec3 newellVector(std::span<const Vec3> points, std::span<const std::int32_t> face) {
+  return newell(points, face.data(), face.size());
+}
+
 struct MeshTopology::Impl {
   // The faces: own_* when copied, else the caller's arrays (borrowing). Face f has the points
   // corners[start[f] .. end(f)); `gap` entries (a coordIndex's -1) follow each face.

@@ -113,6 +113,10 @@ class MeshTopology {
   std::unique_ptr<Impl> impl_;
 };
 
+// Newell's vector of the polygon `face` (indices into `points`): its normal scaled by twice its
+// area (exact for planar polygons, robust for slightly non-planar ones), for the winding as given.
+Vec3 newellVector(std::span<const Vec3> points, std::span<const std::int32_t> face);
+
 // One normal per corner with no smoothing (normalPerVertex FALSE, or creaseAngle 0 without
 // adjacency): each face's unit Newell normal, flipped for ccw FALSE; +Z for a degenerate face.
 // `gap` as in MeshTopology::borrowing; `out` has one normal per corner, without the gaps.

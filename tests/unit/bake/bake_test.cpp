@@ -161,13 +161,19 @@ TEST(Reduce, PacedKeysAnEaseAlongALineAtItsEnds) {
 // The turn needs its key; each leg needs none between. A track that moves steadily in time (f / 10)
 // is not linear at this pace: it gets keys between the pace's (by halving), and stays within its
 // tolerance at every frame.
-TEST(Reduce, PacedKeysAtTheTurnsOfAPath) {
+// A path of 11 frames that eases along x to (5, 0) and then along y to (5, 5), x and y per frame.
+std::vector<float> turningPath() {
   std::vector<float> v;
   for (int f = 0; f <= 10; ++f) {
     const float e = f <= 5 ? f / 5.0f : (f - 5) / 5.0f;
     if (f <= 5) v.insert(v.end(), {5 * e * e, 0});
     else v.insert(v.end(), {5, 5 * e * e});
   }
+  return v;
+}
+
+TEST(Reduce, PacedKeysAtTheTurnsOfAPath) {
+  const std::vector<float> v = turningPath();
   const double tol = 1e-3;
   const Pace p = reducePaced(v, 11, 2, tol);
   EXPECT_EQ(p.keys, (std::vector<std::size_t>{0, 5, 10}));
@@ -192,17 +198,9 @@ TEST(Reduce, PacedKeysAtTheTurnsOfAPath) {
 // its time (a pace whose places are the frames, keys 0 and 10) needs keys 0 and 10 only, and
 // with frames 2 and 7 required exactly 0, 2, 7, 10.
 TEST(Reduce, OnAPaceTheRequiredKeysAreKeptAndNotReachedPast) {
-  std::vector<float> x;
-  for (int f = 0; f <= 10; ++f) {
-    const float e = f <= 5 ? f / 5.0f : 1;
-    x.push_back(5 * e * e);
-  }
-  std::vector<float> v;
-  for (int f = 0; f <= 10; ++f) {
-    const float e = f <= 5 ? f / 5.0f : (f - 5) / 5.0f;
-    if (f <= 5) v.insert(v.end(), {5 * e * e, 0});
-    else v.insert(v.end(), {5, 5 * e * e});
-  }
+  const std::vector<float> v = turningPath();
+  std::vector<float> x;  // the path's x
+  for (std::size_t f = 0; f <= 10; ++f) x.push_back(v[2 * f]);
   const double tol = 1e-3;
   const Pace p = reducePaced(v, 11, 2, tol);
   ASSERT_EQ(p.keys, (std::vector<std::size_t>{0, 5, 10}));
